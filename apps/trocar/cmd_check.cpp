@@ -1,0 +1,69 @@
+// trocar check SCENARIO.lua: validates a scenario without simulating it.
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "args.h"
+#include "command.h"
+
+#if TROCAR_SCRIPTING_AVAILABLE
+#include "trocar/lua/scenario.h"
+#endif
+
+namespace trocar::app {
+namespace {
+
+int run_check(const std::vector<std::string>& argv) {
+  Args args("check", {"--quiet"}, {"--data"});
+  if (!args.parse(argv)) return usage_error("check", args.error());
+  if (args.help()) {
+    std::printf("usage: trocar check SCENARIO.lua [--data DIR] [--quiet]\n");
+    return kExitOk;
+  }
+  if (args.positional().size() != 1) return usage_error("check", "expected exactly one scenario file");
+#if TROCAR_SCRIPTING_AVAILABLE
+  const std::string path = args.positional()[0];
+  trocar::lua::LoadOptions opt;
+  opt.data_root = args.get_or("--data", "");
+  const trocar::lua::LoadResult r = trocar::lua::load_scenario(path, opt);
+  if (!r.ok()) {
+    for (const auto& p : r.problems) std::fprintf(stderr, "%s\n", p.text().c_str());
+    std::fprintf(stderr, "%s: %zu problem%s\n", path.c_str(), r.problems.size(),
+                 r.problems.size() == 1 ? "" : "s");
+    return kExitFailure;
+  }
+  if (!args.has("--quiet")) {
+    const auto& s = *r.scenario;
+    std::size_t nodes = 0;
+    for (const auto& t : s.world.tissues) nodes += t.model.node_rest_pos.size();
+    std::printf("%s: ok: scenario '%s', %zu tissue%s (%zu nodes), %zu instrument%s, %zu region%s, "
+                "%zu step%s, %zu effect%s, %zu trajector%s%s\n",
+                path.c_str(), s.info.name.c_str(), s.world.tissues.size(),
+                s.world.tissues.size() == 1 ? "" : "s", nodes, s.world.instruments.size(),
+                s.world.instruments.size() == 1 ? "" : "s", s.world.regions.size(),
+                s.world.regions.size() == 1 ? "" : "s", s.procedure.steps.size(),
+                s.procedure.steps.size() == 1 ? "" : "s", s.effects.size(),
+                s.effects.size() == 1 ? "" : "s", s.trajectories.size(),
+                s.trajectories.size() == 1 ? "y" : "ies",
+                s.scoring.declared ? ", scored" : "");
+  }
+  return kExitOk;
+#else
+  std::fprintf(stderr, "trocar check: this build has no scripting support\n");
+  return kExitFailure;
+#endif
+}
+
+CommandRegistration reg{"check", "validate a scenario file without simulating it",
+                        "usage: trocar check SCENARIO.lua [--data DIR] [--quiet]\n\n"
+                        "Loads the scenario in the sandbox, checks every declaration (unknown keys,\n"
+                        "missing keys, out-of-range values, unknown materials, missing meshes) and\n"
+                        "builds the tissue models. Exit 0 if valid, 1 with every problem listed\n"
+                        "as file:line: message.\n"
+                        "  --data DIR   folder holding assets/ and scenarios/ (default: found upwards\n"
+                        "               from the scenario, or $TROCAR_DATA_DIR)\n"
+                        "  --quiet      print nothing when the scenario is valid",
+                        &run_check};
+
+}  // namespace
+}  // namespace trocar::app

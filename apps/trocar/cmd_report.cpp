@@ -1,0 +1,95 @@
+// trocar report: educators' reports from the session database (metrics/include/trocar/metrics/report.h).
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "args.h"
+#include "command.h"
+
+#if TROCAR_METRICS_AVAILABLE
+#include "trocar/metrics/report.h"
+#include "trocar/metrics/store.h"
+#endif
+
+namespace trocar::app {
+namespace {
+
+constexpr const char* kUsage =
+    "usage: trocar report [--db FILE] [--trainee NAME] [--session ID] [--format text|json|csv|html] [--out FILE]\n"
+    "\n"
+    "  --session ID   one session: outcome, score, step times, metrics against benchmarks, events\n"
+    "  --trainee NAME one trainee: every session with its score over time (learning curve)\n"
+    "                 (neither: the cohort, trainees side by side per scenario)\n"
+    "  --format F     text (default), json (keys: docs/metrics.md), csv, html (self-contained, SVG plots)\n"
+    "  --out FILE     write the report to FILE instead of standard output\n"
+    "  --db FILE      session database (default: $TROCAR_DB, else $XDG_DATA_HOME/trocar/sessions.db,\n"
+    "                 else ~/.local/share/trocar/sessions.db)";
+
+int run_report(const std::vector<std::string>& argv) {
+  Args args("report", {}, {"--db", "--trainee", "--session", "--format", "--out"});
+  if (!args.parse(argv)) return usage_error("report", args.error());
+  if (args.help()) {
+    std::printf("%s\n", kUsage);
+    return kExitOk;
+  }
+  if (!args.positional().empty()) return usage_error("report", "unexpected argument '" + args.positional()[0] + "'");
+#if TROCAR_METRICS_AVAILABLE
+  using namespace trocar::metrics;
+  ReportRequest req;
+  const auto format = parse_report_format(args.get_or("--format", "text"));
+  if (!format) return usage_error("report", "--format must be text, json, csv or html");
+  req.format = *format;
+  long id = 0;
+  if (!args.get_int("--session", 0, &id)) return usage_error("report", args.error());
+  if (args.get("--session")) {
+    if (id <= 0) return usage_error("report", "--session expects a positive session id");
+    req.session = id;
+  }
+  if (auto t = args.get("--trainee")) req.trainee = *t;
+
+  const std::string path = args.get_or("--db", Store::default_path());
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) {
+    std::fprintf(stderr, "trocar report: %s: no session database here (run a session first, or pass --db)\n", path.c_str());
+    return kExitFailure;
+  }
+  // read-write when possible: opening also marks sessions of crashed writers as aborted
+  auto store = Store::open(path, Store::Mode::ReadWrite);
+  if (!store) {
+    auto ro = Store::open(path, Store::Mode::ReadOnly);
+    if (!ro) {
+      std::fprintf(stderr, "trocar report: %s\n", store.error().message().c_str());
+      return kExitFailure;
+    }
+    store = std::move(ro);
+  }
+  auto text = make_report(*store, req);
+  if (!text) {
+    std::fprintf(stderr, "trocar report: %s\n", text.error().message().c_str());
+    return kExitFailure;
+  }
+  if (auto out = args.get("--out")) {
+    std::ofstream f(*out, std::ios::binary | std::ios::trunc);
+    f << *text;
+    f.close();
+    if (!f) {
+      std::fprintf(stderr, "trocar report: cannot write %s\n", out->c_str());
+      return kExitFailure;
+    }
+    std::fprintf(stderr, "trocar report: wrote %s (%zu bytes)\n", out->c_str(), text->size());
+  } else {
+    std::fwrite(text->data(), 1, text->size(), stdout);
+  }
+  return kExitOk;
+#else
+  std::fprintf(stderr, "trocar report: this build has no metrics library (SQLite)\n");
+  return kExitFailure;
+#endif
+}
+
+CommandRegistration reg{"report", "session, trainee and cohort reports (text, json, csv, html)", kUsage, &run_report};
+
+}  // namespace
+}  // namespace trocar::app

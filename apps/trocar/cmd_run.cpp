@@ -1,0 +1,137 @@
+// trocar run SCENARIO.lua: runs one scored training session.
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "args.h"
+#include "command.h"
+
+#if TROCAR_SCRIPTING_AVAILABLE
+#include "trocar/lua/session.h"
+#endif
+#include "view_run.h"  // --view (viewer, issue 10)
+
+namespace trocar::app {
+namespace {
+
+#if TROCAR_SCRIPTING_AVAILABLE
+void print_report(const trocar::lua::SessionResult& r) {
+  std::printf("\nsteps:\n");
+  for (const auto& s : r.steps)
+    std::printf("  %-22s %s  %7.2f s%s%s\n", s.name.c_str(),
+                s.completed ? "done   " : (s.skipped ? "skipped" : "FAILED "), s.t_end - s.t_start,
+                s.failure.empty() ? "" : "  ", s.failure.c_str());
+  if (r.scored) {
+    std::printf("\n%-28s %12s %12s %7s %6s\n", "metric", "value", "benchmark", "score", "weight");
+    for (const auto& l : r.score_lines) {
+      const std::string u = l.unit.empty() ? "" : " " + l.unit;
+      char value[48], bench[48];
+      if (l.found)
+        std::snprintf(value, sizeof value, "%.3g%s", l.value, u.c_str());
+      else
+        std::snprintf(value, sizeof value, "(missing)");
+      std::snprintf(bench, sizeof bench, "%.3g%s", l.benchmark, u.c_str());
+      std::printf("%-28s %12s %12s %7.1f %6.2g\n", l.label.c_str(), value, bench, l.score, l.weight);
+    }
+    std::printf("\nscore %.1f / 100: %s\n", r.score, r.passed ? "PASSED" : "FAILED");
+  } else {
+    std::printf("\noutcome: %s (not scored)\n", r.outcome.c_str());
+  }
+  if (!r.reasons.empty()) {
+    std::printf("reasons:\n");
+    for (const auto& reason : r.reasons) std::printf("  - %s\n", reason.c_str());
+  }
+  std::printf("\nsimulated %.2f s in %.2f s wall time (%.1fx real time), %llu physics steps, "
+              "step time median %.3f ms, p99 %.3f ms\n",
+              r.sim_time, r.wall_time, r.wall_time > 0 ? r.sim_time / r.wall_time : 0.0,
+              static_cast<unsigned long long>(r.physics_steps), r.step_time_median * 1e3,
+              r.step_time_p99 * 1e3);
+  const auto& h = r.haptics;
+  std::printf("haptic loop (%s): %llu ticks, period p50 %.3f ms, p99 %.3f ms, p99.9 %.3f ms, max %.3f ms, "
+              "missed %.4f%%; max force sent %.2f N (device limit %.2f N)\n",
+              h.threaded ? (h.realtime_priority ? "1 kHz thread, SCHED_FIFO" : "1 kHz thread, normal priority")
+                         : "synchronous, simulated clock",
+              static_cast<unsigned long long>(h.ticks), h.period_p50 * 1e3, h.period_p99 * 1e3,
+              h.period_p999 * 1e3, h.period_max * 1e3, h.missed_fraction * 100.0, h.max_force_sent,
+              h.device_max_force);
+  if (r.session_id > 0)
+    std::printf("session %lld stored in %s (outcome: %s)\n", static_cast<long long>(r.session_id),
+                r.db_path.c_str(), r.outcome.c_str());
+  else
+    std::printf("session not stored\n");
+}
+#endif
+
+int run_run(const std::vector<std::string>& argv) {
+  Args args("run", {"--headless", "--realtime", "--view"}, {"--device", "--trainee", "--db", "--data"});
+  if (!args.parse(argv)) return usage_error("run", args.error());
+  if (args.positional().size() != 1) return usage_error("run", "expected exactly one scenario file");
+#if TROCAR_SCRIPTING_AVAILABLE
+  const std::string path = args.positional()[0];
+  trocar::lua::LoadOptions opt;
+  opt.data_root = args.get_or("--data", "");
+  trocar::lua::LoadResult loaded = trocar::lua::load_scenario(path, opt);
+  if (!loaded.ok()) {
+    for (const auto& p : loaded.problems) std::fprintf(stderr, "%s\n", p.text().c_str());
+    std::fprintf(stderr, "%s: %zu problem%s; nothing was run\n", path.c_str(), loaded.problems.size(),
+                 loaded.problems.size() == 1 ? "" : "s");
+    return kExitFailure;
+  }
+  // --view opens the trainee's window (viewer, issue 10); without it every run is headless
+  const char* display = std::getenv("DISPLAY");
+  const bool view = args.has("--view") && !args.has("--headless");
+  if (view && !(display && *display)) {
+    std::fprintf(stderr, "trocar run: --view needs an X display (DISPLAY is not set)\n");
+    return kExitFailure;
+  }
+
+  trocar::lua::SessionOptions so;
+  so.device = args.get_or("--device", "");
+  so.trainee = args.get_or("--trainee", "anonymous");
+  so.db_path = args.get_or("--db", "");
+  so.realtime = args.has("--realtime");
+  so.print = [](const std::string& line) {
+    std::printf("%s\n", line.c_str());
+    std::fflush(stdout);
+  };
+#if TROCAR_VTK_AVAILABLE
+  auto r = view ? run_session_with_view(*loaded.scenario, so, 3.0) : trocar::lua::run_session(*loaded.scenario, so);
+#else
+  if (view) std::printf("note: this build has no viewer (VTK); running headless\n");
+  auto r = trocar::lua::run_session(*loaded.scenario, so);
+#endif
+  if (!r.ok()) {
+    std::fprintf(stderr, "trocar run: %s\n", r.error().message().c_str());
+    return kExitFailure;
+  }
+  print_report(r.value());
+  return r->passed ? kExitOk : kExitFailure;
+#else
+  std::fprintf(stderr, "trocar run: this build has no scripting support\n");
+  return kExitFailure;
+#endif
+}
+
+CommandRegistration reg{"run", "run a scored training session from a scenario",
+                        "usage: trocar run SCENARIO.lua [--headless | --view] [--device SPEC] [--trainee NAME]\n"
+                        "                  [--db FILE] [--realtime] [--data DIR]\n\n"
+                        "  --device SPEC   scripted:NAME (a trajectory the scenario ships, e.g.\n"
+                        "                  scripted:expert), scripted:FILE.csv, null, plugin:LIB.so\n"
+                        "                  (default: the scenario's first trajectory)\n"
+                        "  --trainee NAME  stored with the session (default anonymous)\n"
+                        "  --db FILE       session database (default $TROCAR_DB or\n"
+                        "                  ~/.local/share/trocar/sessions.db); 'none' stores nothing\n"
+                        "  --realtime      pace the run at wall-clock speed with the 1 kHz haptic thread on\n"
+                        "                  the device (default: as fast as possible, synchronous)\n"
+                        "  --headless      no viewer (the default)\n"
+                        "  --view          open the trainee's window, paced in real time; without --device\n"
+                        "                  (or with --device keyboard) the mouse/keyboard drives the\n"
+                        "                  instrument (keys: docs/viewer.md); closing the window ends\n"
+                        "                  the session, which is still scored and stored\n"
+                        "  --data DIR      folder holding assets/ and scenarios/\n"
+                        "Exit 0 if the session passed, 1 if it failed or could not run.",
+                        &run_run};
+
+}  // namespace
+}  // namespace trocar::app

@@ -1,0 +1,98 @@
+// trocar stress [--case NAME] [--json] [--list]: the hard-case catalogue of [stability].
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "args.h"
+#include "command.h"
+
+#if TROCAR_BENCH_AVAILABLE
+#include "trocar/bench/stress.h"
+#endif
+
+namespace trocar::app {
+namespace {
+
+#if TROCAR_BENCH_AVAILABLE
+std::string json_escape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '"' || c == '\\') o += '\\';
+    if (static_cast<unsigned char>(c) < 0x20) continue;
+    o += c;
+  }
+  return o;
+}
+#endif
+
+int run_stress_cmd(const std::vector<std::string>& argv) {
+#if TROCAR_BENCH_AVAILABLE
+  Args args("stress", {"--json", "--list"}, {"--case"});
+  if (!args.parse(argv)) return usage_error("stress", args.error());
+  if (!args.positional().empty()) return usage_error("stress", "unexpected argument '" + args.positional()[0] + "'");
+  const auto& cases = trocar::bench::stress_cases();
+  if (args.has("--list")) {
+    for (const auto& c : cases) std::printf("%-22s %s\n", c.name, c.description);
+    return kExitOk;
+  }
+  std::vector<const trocar::bench::StressCase*> chosen;
+  if (auto name = args.get("--case")) {
+    const auto* c = trocar::bench::find_stress_case(*name);
+    if (!c) {
+      std::string names;
+      for (const auto& k : cases) names += std::string(names.empty() ? "" : ", ") + k.name;
+      return usage_error("stress", "unknown case '" + *name + "' (cases: " + names + ")");
+    }
+    chosen.push_back(c);
+  } else {
+    for (const auto& c : cases) chosen.push_back(&c);
+  }
+  const bool json = args.has("--json");
+  std::vector<trocar::bench::StressRow> rows;
+  for (const auto* c : chosen) {
+    if (!json) std::fprintf(stderr, "running %s ...\n", c->name);
+    c->run(rows);
+  }
+  bool all = true;
+  for (const auto& r : rows) all = all && r.pass;
+  if (json) {
+    std::printf("[\n");
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const auto& r = rows[i];
+      std::printf("  {\"case\": \"%s\", \"integrator\": \"%s\", \"pass\": %s, \"energy_ratio\": %.6g, "
+                  "\"recovered\": %s, \"steps\": %ld, \"max_displacement_m\": %.6g, "
+                  "\"displacement_bound_m\": %.6g, \"nan_seen\": %s, \"guard_interventions\": %d, "
+                  "\"note\": \"%s\"}%s\n",
+                  r.case_name.c_str(), r.integrator.c_str(), r.pass ? "true" : "false",
+                  r.energy_ratio, r.recovered ? "true" : "false", r.steps, r.max_displacement,
+                  r.displacement_bound, r.nan_seen ? "true" : "false", r.guard_interventions,
+                  json_escape(r.note).c_str(), i + 1 < rows.size() ? "," : "");
+    }
+    std::printf("]\n");
+  } else {
+    std::printf("%-20s %-24s %8s %11s %8s %5s %9s %6s %5s\n", "case", "integrator", "steps",
+                "max disp mm", "E ratio", "NaN", "recovered", "guard", "pass");
+    for (const auto& r : rows)
+      std::printf("%-20s %-24s %8ld %11.3f %8.4f %5s %9s %6d %5s%s%s\n", r.case_name.c_str(),
+                  r.integrator.c_str(), r.steps, r.max_displacement * 1e3, r.energy_ratio,
+                  r.nan_seen ? "yes" : "no", r.recovered ? "yes" : "no", r.guard_interventions,
+                  r.pass ? "PASS" : "FAIL", r.note.empty() ? "" : "  ", r.note.c_str());
+    std::printf("%zu rows, %s\n", rows.size(), all ? "all pass" : "FAILURES");
+  }
+  return all ? kExitOk : kExitFailure;
+#else
+  (void)argv;
+  std::fprintf(stderr, "trocar stress: this build has no stress cases\n");
+  return kExitFailure;
+#endif
+}
+
+CommandRegistration reg{"stress", "run the numerical-stability hard-case catalogue",
+                        "usage: trocar stress [--case NAME] [--json] [--list]\n"
+                        "  Runs each hard case per integrator and prints steps, max displacement,\n"
+                        "  energy ratio (E / (E0 + work in + tolerance), <= 1 passes), NaN seen,\n"
+                        "  recovered, pass. Exits 1 if any case fails.",
+                        &run_stress_cmd};
+
+}  // namespace
+}  // namespace trocar::app

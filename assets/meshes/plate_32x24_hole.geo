@@ -1,0 +1,25 @@
+// The Ch. 6 plate (0.32 m x 0.24 m, corner at the origin, z = 0) with a central circular hole of
+// radius 0.06 m centred at (0.16, 0.12). SI units (m).
+h = 0.014;
+hc = 0.010;  // finer on the hole's rim
+Point(1) = {0.00, 0.00, 0, h};
+Point(2) = {0.32, 0.00, 0, h};
+Point(3) = {0.32, 0.24, 0, h};
+Point(4) = {0.00, 0.24, 0, h};
+Line(1) = {1, 2};
+Line(2) = {2, 3};
+Line(3) = {3, 4};
+Line(4) = {4, 1};
+Point(5) = {0.16, 0.12, 0, hc};  // centre
+Point(6) = {0.22, 0.12, 0, hc};
+Point(7) = {0.16, 0.18, 0, hc};
+Point(8) = {0.10, 0.12, 0, hc};
+Point(9) = {0.16, 0.06, 0, hc};
+Circle(5) = {6, 5, 7};
+Circle(6) = {7, 5, 8};
+Circle(7) = {8, 5, 9};
+Circle(8) = {9, 5, 6};
+Curve Loop(1) = {1, 2, 3, 4};
+Curve Loop(2) = {5, 6, 7, 8};
+Plane Surface(1) = {1, 2};
+Mesh.Algorithm = 6;

@@ -1,0 +1,60 @@
+// RenderSnapshot: everything a viewer needs to draw one frame of a World, as plain copied data.
+//
+// The world fills it with World::fill_render_snapshot() between steps; the host hands it to the
+// viewer (typically through a double buffer), so the viewer never reads the live world. Filling
+// reuses the vectors' capacity and allocates only when sizes grow. Units: m, N, rad.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "trocar/tissue_model.h"
+#include "trocar/vec3.h"
+
+namespace trocar {
+
+struct TissueSnapshot {
+  std::string name;
+  std::vector<Vec3> pos;                 // (nnode) m, current node positions
+  std::vector<Triangle> triangles;       // (ntri) surface triangles (static; copied on first fill)
+  std::vector<float> node_strain;        // (nnode) max |strain| of the springs at each node, for colouring
+};
+
+struct InstrumentSnapshot {
+  std::string name;
+  std::uint8_t kind = 0;                 // InstrumentKind as an integer
+  Vec3 port, handle, hinge, tip;         // m
+  Vec3 jaw_tip[2];                       // m
+  double shaft_radius = 0.0;             // m
+  double jaw_radius = 0.0;               // m
+  bool jaw_closed = false;
+  std::int32_t grasped_count = 0;
+  std::int32_t contact_count = 0;
+  Vec3 force;                            // N, on the instrument
+};
+
+struct CameraSnapshot {
+  bool present = false;
+  Vec3 position;                         // m
+  Vec3 view_direction{0.0, 0.0, -1.0};   // unit
+  Vec3 up{1.0, 0.0, 0.0};                // unit, perpendicular to view_direction
+  double fov = 1.2217;                   // rad, vertical
+};
+
+struct RegionSnapshot {
+  std::string name;
+  std::int32_t tissue = -1;              // index into RenderSnapshot::tissues, -1 if none
+  std::vector<std::int32_t> nodes;       // node indices in that tissue (static)
+};
+
+struct RenderSnapshot {
+  double time = 0.0;                     // s
+  std::uint64_t step = 0;
+  std::vector<TissueSnapshot> tissues;
+  std::vector<InstrumentSnapshot> instruments;
+  std::vector<RegionSnapshot> regions;
+  CameraSnapshot camera;
+};
+
+}  // namespace trocar

@@ -1,0 +1,124 @@
+// step(): advances one tissue by one time step. The host owns the loop and calls this.
+//
+// Threading: step() touches only the model (read), the state, the inputs (read) and the workspace
+// passed to it; steps of different tissues may run on different threads with their own workspaces.
+// After a warm-up step with the same model, integrator and attachment count, step() allocates no
+// memory (tests/engine/step_allocation_test.cpp checks this).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <span>
+
+#include "trocar/tissue_model.h"
+#include "trocar/tissue_state.h"
+#include "trocar/vec3.h"
+
+namespace trocar {
+
+/// Time integrators; chosen per tissue.
+enum class Integrator : std::uint8_t {
+  /// The dissertation's forward Euler exactly as printed, (2.7)-(2.8): the position update uses the
+  /// OLD velocity. Unstable without damping; kept for comparison with the thesis.
+  kForwardEulerWang = 0,
+  /// Semi-implicit (symplectic) Euler: v += dt*a(x); x += dt*v. Stable for dt < 2/omega_max.
+  kSymplecticEuler = 1,
+  /// Velocity Verlet (kick-drift-kick); second order, same stability limit as symplectic Euler.
+  kVelocityVerlet = 2,
+  /// Backward Euler solved by Newton's method with the analytic spring Jacobian, including the
+  /// geometric stiffness of preloaded springs, and a CG (default) or sparse Cholesky solve.
+  kImplicitEuler = 3,
+};
+
+/// Stable, documented names: "forward-euler-wang", "symplectic-euler", "velocity-verlet",
+/// "implicit-euler".
+const char* integrator_name(Integrator integrator);
+/// Parses a name given by integrator_name(); returns false if unknown.
+bool parse_integrator(const char* name, Integrator* out);
+
+/// An attachment spring from a node to a moving anchor point (grasper jaw, staple, another body).
+/// Force on the node: k*(anchor - x) + c*(anchor_vel - v), i.e. a zero-rest-length spring-damper.
+struct Attachment {
+  std::int32_t node = 0;
+  Vec3 anchor;            // m
+  Vec3 anchor_vel;        // m/s
+  double stiffness = 0;   // N/m
+  double damping = 0;     // N*s/m
+};
+
+/// Per-step inputs that are not part of the state.
+struct StepInputs {
+  Vec3 gravity{0.0, 0.0, -9.81};               // m/s^2; z is up in every Trocar scene
+  std::span<const Attachment> attachments;     // valid for the duration of the call
+};
+
+enum class LinearSolver : std::uint8_t {
+  kConjugateGradient = 0,  ///< Jacobi-preconditioned CG, matrix-free of allocation after warm-up
+  kSparseCholesky = 1,     ///< Eigen SimplicialLDLT on the assembled system (pattern reused)
+};
+
+struct ImplicitSettings {
+  int max_newton_iterations = 4;       // Newton iterations per step (1 = linearised implicit)
+  double newton_tolerance = 1e-9;      // relative residual norm that stops Newton early
+  LinearSolver linear_solver = LinearSolver::kConjugateGradient;
+  int max_linear_iterations = 500;     // CG iteration cap
+  double linear_tolerance = 1e-10;     // CG relative residual
+};
+
+struct StepSettings {
+  Integrator integrator = Integrator::kSymplecticEuler;
+  double dt = 1e-3;      // s, the step; split into `substeps` equal sub-steps
+  int substeps = 1;
+  ImplicitSettings implicit;
+};
+
+/// Bit flags of what went wrong in a step (third error tier: numeric trouble at run time).
+enum StepFlags : std::uint32_t {
+  kStepOk = 0,
+  kStepNonFinite = 1u << 0,         ///< a position, velocity or force became NaN or Inf
+  kStepNewtonNotConverged = 1u << 1,
+  kStepLinearNotConverged = 1u << 2,
+  kStepBadInput = 1u << 3,          ///< an input (attachment, dt) was invalid and was ignored
+};
+
+struct StepReport {
+  std::uint32_t flags = kStepOk;
+  int newton_iterations = 0;     // summed over sub-steps
+  int linear_iterations = 0;     // summed over sub-steps
+  double residual = 0.0;         // last relative Newton residual (implicit only)
+};
+
+/// Scratch memory for step(); reusable across steps of any model (it grows on first use).
+class StepWorkspace {
+ public:
+  StepWorkspace();
+  ~StepWorkspace();
+  StepWorkspace(StepWorkspace&&) noexcept;
+  StepWorkspace& operator=(StepWorkspace&&) noexcept;
+  struct Impl;
+  Impl& impl() { return *impl_; }
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Advances `state` by settings.dt. Never throws; numeric trouble is reported in the flags.
+StepReport step(const TissueModel& model, TissueState& state, const StepInputs& inputs,
+                const StepSettings& settings, StepWorkspace& workspace);
+
+/// Computes the total force on every node at (pos, vel): springs with preload and axial damping,
+/// node damping, gravity, external forces and attachments. `force` must have nnode entries.
+/// Pinned and kinematic nodes get their force too (it is the reaction the support carries).
+void compute_forces(const TissueModel& model, std::span<const Vec3> pos, std::span<const Vec3> vel,
+                    std::span<const Vec3> external_force, const StepInputs& inputs,
+                    std::span<Vec3> force);
+
+/// Only the spring pass (elastic + preload + axial damping), accumulated into `force`.
+/// This is the kernel the benchmark measures.
+void accumulate_spring_forces(const TissueModel& model, std::span<const Vec3> pos,
+                              std::span<const Vec3> vel, std::span<Vec3> force);
+
+/// Force one attachment exerts on its node at the given state, N.
+Vec3 attachment_force(const Attachment& attachment, const TissueState& state);
+
+}  // namespace trocar

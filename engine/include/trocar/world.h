@@ -1,0 +1,396 @@
+// World: the scene runtime. Several tissues, instruments through fixed ports, Bullet-accelerated
+// tool-tissue contact, grasping, inter-tissue attachments, named regions and per-step events.
+//
+// Three levels, as everywhere in Trocar: plain defs with defaults (WorldDef) -> create_world()
+// validates them and returns Result<World> (errors name the object and field) -> the host owns the
+// loop:
+//
+//   trocar::World world = std::move(trocar::create_world(def).value());
+//   const trocar::InstrumentId grasper = world.find_instrument("grasper");
+//   while (running) {
+//     world.set_instrument_input(grasper, device_input);   // handle pose + jaw, outside the body
+//     trocar::WorldStepReport rep = world.step(1e-3);       // s
+//     for (const trocar::GraspEvent& e : world.events().grasp) { ... }  // valid until next step
+//   }
+//
+// Physics choices (details in docs/world.md):
+// - Instruments are kinematic: their pose follows the input exactly (no proxy dynamics); the tissue
+//   gives way. The tool is capsules (shaft, two jaws). A tissue's contact samples are its surface
+//   nodes and surface-triangle centroids, each a sphere of 0.4 x the mean surface edge, kept in a
+//   Bullet btDbvt (refitted every sub-step). A sample overlapping a capsule is pushed along the
+//   surface normal (inwards for a volume; away from the side the tool came from for a sheet) by a
+//   penalty spring (step.h Attachment; a centroid's spring is split over its triangle's nodes).
+//   The reaction is summed on the instrument and published each step as a local linear force model
+//   for the haptic loop.
+// - Grasping: on closing, the jaws take one tissue layer (the one with a node nearest the jaw axis)
+//   and hold its free surface nodes inside the open jaws' wedge at their offsets in the jaw frame.
+// - Inter-tissue attachments are coupled by forces: each attached node pair becomes one zero-rest-
+//   length spring-damper (step.h Attachment) in each tissue's step, anchored at the other node's
+//   position at the start of the collision sub-step (equal and opposite, lagged by one sub-step).
+//   Tissues keep their own model, integrator and sub-steps.
+// - Collision sub-steps: a step is split so that no instrument point moves more than
+//   WorldDef::max_tool_travel per sub-step; contacts are re-detected every sub-step, so a tool
+//   moving at trainee speeds (0.5 m/s) cannot skip over tissue.
+//
+// Threading: a World is used from one thread at a time. Queries are const and may run between
+// steps; nothing may be called during step(). Ids are plain values; a stale or foreign id fails
+// is_valid() and every query on it returns a neutral value (0, empty, false) instead of crashing.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "trocar/render_snapshot.h"
+#include "trocar/result.h"
+#include "trocar/step.h"
+#include "trocar/tissue_model.h"
+#include "trocar/tissue_state.h"
+#include "trocar/vec3.h"
+
+namespace trocar {
+
+// ---------------------------------------------------------------------------------------------
+// ids: {index + 1, world serial}. The default value {0, 0} is null. The serial is unique per
+// create_world() call in the process, so an id from another (or a destroyed and re-created) world
+// is rejected by is_valid().
+
+struct TissueId {
+  std::uint32_t index1 = 0;
+  std::uint32_t world = 0;
+  friend bool operator==(const TissueId&, const TissueId&) = default;
+};
+struct InstrumentId {
+  std::uint32_t index1 = 0;
+  std::uint32_t world = 0;
+  friend bool operator==(const InstrumentId&, const InstrumentId&) = default;
+};
+struct RegionId {
+  std::uint32_t index1 = 0;
+  std::uint32_t world = 0;
+  friend bool operator==(const RegionId&, const RegionId&) = default;
+};
+
+// ---------------------------------------------------------------------------------------------
+// defs
+
+/// One deformable body. The model is moved into the world and is const from then on.
+struct TissueDef {
+  std::string name;                 // unique among tissues; required
+  TissueModel model;                // validated with validate_model()
+  StepSettings settings;            // integrator and sub-steps; settings.dt is ignored (World::step
+                                    // passes the collision sub-step)
+  double gravity_scale = 1.0;       // multiplies WorldDef::gravity for this tissue (0 = weightless,
+                                    // e.g. a sheet whose weight is carried by unmodelled tissue)
+  bool collide = true;              // instruments collide with this tissue's surface nodes
+  double contact_stiffness = 200.0; // N/m per contacting node (penalty spring)
+  double contact_damping = 0.02;    // N*s/m per contacting node
+  double contact_margin = 0.0005;   // m, extra radius added to the tool for this tissue's contact
+                                    // (on top of the samples' own radius, 0.4 x mean surface edge)
+  /// Engineering strain (l-L)/L above which a spring counts as over the limit (a tear event;
+  /// the spring is not removed). 0 = no strain events.
+  double tear_strain = 0.0;
+};
+
+/// Node-index pair of an inter-tissue attachment: node `a` of tissue_a with node `b` of tissue_b.
+struct NodePair {
+  std::int32_t a = 0;
+  std::int32_t b = 0;
+};
+
+/// Couples two tissues node by node (e.g. a peritoneum sheet along one edge of an abdominal-wall
+/// block). Each pair is a zero-rest-length spring-damper between the two nodes.
+struct TissueAttachmentDef {
+  std::string name;               // for messages; may be empty
+  std::string tissue_a;           // tissue names; must differ
+  std::string tissue_b;
+  std::vector<NodePair> node_pairs;
+  double stiffness = 50.0;        // N/m per pair
+  double damping = 0.01;          // N*s/m per pair
+};
+
+enum class InstrumentKind : std::uint8_t {
+  kGrasper = 0,  ///< grasps tissue when its jaws close
+  kStapler = 1,  ///< contact only for now (jaw input ignored for grasping)
+  kCautery = 2,  ///< contact only for now
+};
+/// "grasper", "stapler", "cautery".
+const char* instrument_kind_name(InstrumentKind kind);
+bool parse_instrument_kind(std::string_view name, InstrumentKind* out);
+
+/// A rigid laparoscopic instrument through a fixed port (fulcrum). Geometry: the handle is outside
+/// the body, the shaft of length `shaft_length` runs from the handle through the port point to the
+/// jaw hinge, the jaws of length `jaw_length` end at the tip.
+struct InstrumentDef {
+  std::string name;                   // unique among instruments; required
+  InstrumentKind kind = InstrumentKind::kGrasper;
+  Vec3 port;                          // m, fulcrum point in the body wall
+  double shaft_length = 0.30;         // m, handle to jaw hinge
+  double shaft_radius = 0.0025;       // m (a 5 mm instrument)
+  double jaw_length = 0.02;           // m, hinge to tip
+  double jaw_radius = 0.001;          // m, each jaw is a capsule of this radius
+  double jaw_opening = 0.5236;        // rad, full opening angle between the jaws when open
+  /// Device-to-handle scale: handle position = port + motion_scale * InstrumentInput::handle_offset.
+  double motion_scale = 1.0;
+  Vec3 initial_tip;                   // m, tip position at creation (must not be at the port)
+  double grasp_stiffness = 200.0;     // N/m per grasped node
+  double grasp_damping = 0.02;        // N*s/m per grasped node
+  double grasp_margin = 0.002;        // m, how far outside the jaws a node still counts as between them
+                                      // (added to the jaw radius and the tissue's sample radius)
+  double force_threshold = 0.0;       // N, |force| above which a force-over-threshold event fires; 0 = off
+};
+
+/// The laparoscope. Its view direction is the scope axis tilted by `scope_angle` towards `up`.
+struct CameraDef {
+  bool present = false;               // false: no camera (exposure queries use view_direction -z)
+  Vec3 port;                          // m, scope port / lens position
+  Vec3 direction{0.0, 0.0, -1.0};     // scope axis, pointing into the body (normalised on create)
+  Vec3 up{1.0, 0.0, 0.0};             // roughly perpendicular to direction
+  double scope_angle = 0.5236;        // rad, 30 degree scope
+  double fov = 1.2217;                // rad, full vertical field of view (70 degrees)
+};
+
+enum class RegionShape : std::uint8_t {
+  kNodes = 0,   ///< an explicit node set of one tissue
+  kBox = 1,     ///< axis-aligned box [box_min, box_max], fixed in the world
+  kSphere = 2,  ///< sphere (center, radius), fixed in the world
+};
+
+/// A named region: landmark, target or danger zone. A box or sphere that names a tissue also gets
+/// that tissue's nodes inside it at rest as its node set (used by strain, exposure and node queries).
+struct RegionDef {
+  std::string name;                   // unique among regions; required
+  std::string tissue;                 // required for kNodes; optional for kBox/kSphere
+  RegionShape shape = RegionShape::kNodes;
+  std::vector<std::int32_t> nodes;    // kNodes
+  Vec3 box_min, box_max;              // m, kBox
+  Vec3 center;                        // m, kSphere
+  double radius = 0.0;                // m, kSphere
+  double tip_tolerance = 0.005;       // m, kNodes: the tip is "in" the region within this distance
+  double cover_radius = 0.005;        // m, exposure: lateral radius within which a node of another
+                                      // tissue in front of a region node covers it
+};
+
+struct WorldDef {
+  Vec3 gravity{0.0, 0.0, -9.81};      // m/s^2
+  std::vector<TissueDef> tissues;
+  std::vector<TissueAttachmentDef> attachments;
+  std::vector<InstrumentDef> instruments;
+  CameraDef camera;
+  std::vector<RegionDef> regions;
+  double max_tool_travel = 0.0005;    // m, max motion of any instrument point per collision sub-step
+  int max_collision_substeps = 16;    // cap on the automatic split of one step
+};
+
+// ---------------------------------------------------------------------------------------------
+// inputs
+
+/// Buttons on the device, as bits.
+enum InstrumentButtons : std::uint32_t {
+  kButtonNone = 0,
+  kButtonPrimary = 1u << 0,   // e.g. fire stapler, cautery on (not used by the world yet)
+  kButtonSecondary = 1u << 1,
+};
+
+/// What the device (or a script) sets each step. The handle offset is measured from the port in
+/// world axes, before motion scaling; it must point out of the body (the side away from the tip).
+struct InstrumentInput {
+  Vec3 handle_offset;                  // m, handle position relative to the port (device units)
+  Vec3 handle_velocity;                // m/s, informational (recorded; the world differentiates poses)
+  double roll = 0.0;                   // rad, rotation about the shaft axis (jaw plane)
+  bool jaw_closed = false;             // closing on tissue grasps; opening releases
+  std::uint32_t buttons = kButtonNone;
+};
+
+// ---------------------------------------------------------------------------------------------
+// outputs
+
+/// Current instrument geometry, m.
+struct InstrumentPose {
+  Vec3 port;
+  Vec3 handle;          // world position of the handle end of the shaft
+  Vec3 axis;            // unit shaft direction, handle -> tip
+  Vec3 hinge;           // jaw hinge (distal end of the shaft)
+  Vec3 tip;             // jaw tip (midpoint between the jaw ends)
+  Vec3 jaw_tip[2];      // ends of the two jaws
+  Vec3 jaw_plane_normal;  // unit normal of the plane the jaws open in
+  double insertion = 0; // m, port-to-tip distance along the axis (negative: tip outside the body)
+  double roll = 0;      // rad
+  bool jaw_closed = false;
+};
+
+/// Local linear model of the force the tissue puts on the instrument tip, for the haptic loop:
+///   F(x) = f0 + K (x - x0),  x = tip position (m), F in N.
+/// K (N/m, row-major 3x3, usually negative semi-definite) is the sum of the active contact and grasp
+/// springs' stiffness; valid around x0 until the next step.
+struct LocalForceModel {
+  Vec3 f0;                                 // N, force on the instrument at x0
+  std::array<double, 9> stiffness{};       // N/m, dF/dx, row-major
+  Vec3 x0;                                 // m, tip position the model is taken at
+  double time = 0.0;                       // s, world time of the step that produced it
+  std::uint64_t step = 0;                  // world step count
+};
+
+/// A tissue node held by an instrument's jaws.
+struct GraspedNode {
+  TissueId tissue;
+  std::int32_t node = 0;
+};
+
+// events: one array per kind, filled by step(), valid until the next step().
+// Within an array, events are ordered by instrument then tissue (or tissue then spring).
+struct ContactBeginEvent { InstrumentId instrument; TissueId tissue; std::int32_t node_count = 0; double time = 0; };
+struct ContactEndEvent { InstrumentId instrument; TissueId tissue; double time = 0; };
+struct GraspEvent { InstrumentId instrument; TissueId tissue; std::int32_t node_count = 0; double time = 0; };
+struct ReleaseEvent { InstrumentId instrument; TissueId tissue; std::int32_t node_count = 0; double time = 0; };
+struct GraspMissedEvent { InstrumentId instrument; Vec3 tip; double time = 0; };
+/// A spring's strain rose above its tissue's tear_strain (fires again only after it fell below).
+struct StrainOverLimitEvent { TissueId tissue; std::int32_t spring = 0; double strain = 0; double time = 0; };
+/// |instrument force| rose above the instrument's force_threshold (fires again after it fell below).
+struct ForceOverThresholdEvent { InstrumentId instrument; double force = 0; double threshold = 0; double time = 0; };
+
+struct StepEvents {
+  std::span<const ContactBeginEvent> contact_begin;
+  std::span<const ContactEndEvent> contact_end;
+  std::span<const GraspEvent> grasp;
+  std::span<const ReleaseEvent> release;
+  std::span<const GraspMissedEvent> grasp_missed;
+  std::span<const StrainOverLimitEvent> strain_over_limit;
+  std::span<const ForceOverThresholdEvent> force_over_threshold;
+};
+
+/// Cumulative event totals since create_world().
+struct EventCounts {
+  std::uint64_t contact_begin = 0, contact_end = 0, grasp = 0, release = 0, grasp_missed = 0,
+                strain_over_limit = 0, force_over_threshold = 0;
+};
+
+struct WorldStepReport {
+  std::uint32_t flags = kStepOk;     // OR of every tissue's StepFlags this step
+  int substeps = 0;                  // collision sub-steps taken
+  int contact_count = 0;             // contacting (instrument, node) pairs after the last sub-step
+  double max_penetration = 0.0;      // m, deepest sample-sphere overlap with a tool after the last sub-step
+  TissueId first_bad_tissue;         // the first tissue that flagged trouble, or null
+};
+
+// ---------------------------------------------------------------------------------------------
+
+class World {
+ public:
+  World(World&&) noexcept;
+  World& operator=(World&&) noexcept;
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+  ~World();
+
+  // lookup (resolve names once, then use ids)
+  TissueId find_tissue(std::string_view name) const;          // null id if unknown
+  InstrumentId find_instrument(std::string_view name) const;
+  RegionId find_region(std::string_view name) const;
+  bool is_valid(TissueId id) const;
+  bool is_valid(InstrumentId id) const;
+  bool is_valid(RegionId id) const;
+  int tissue_count() const;
+  int instrument_count() const;
+  int region_count() const;
+  TissueId tissue_at(int index) const;          // 0 <= index < tissue_count(), else null
+  InstrumentId instrument_at(int index) const;
+  RegionId region_at(int index) const;
+  const std::string& name(TissueId id) const;   // empty string for invalid ids
+  const std::string& name(InstrumentId id) const;
+  const std::string& name(RegionId id) const;
+
+  // input
+  /// Sets the device input used by the next step(s). Ignored for invalid ids.
+  void set_instrument_input(InstrumentId id, const InstrumentInput& input);
+  const InstrumentInput& instrument_input(InstrumentId id) const;
+  /// Inverse kinematics: the input that puts the tip at `tip` (m, world) with the given roll and jaw
+  /// state. For scripted trajectories written in tip space.
+  InstrumentInput input_for_tip(InstrumentId id, const Vec3& tip, double roll = 0.0,
+                                bool jaw_closed = false) const;
+
+  // stepping
+  /// Advances every tissue by dt (s, > 0) and updates contacts, grasps, events and the force models.
+  /// Never throws; numeric trouble is in the report flags. After warm-up it does not allocate.
+  WorldStepReport step(double dt);
+  /// This step's events (valid until the next step()).
+  StepEvents events() const;
+  EventCounts event_counts() const;
+  /// Totals for one instrument (strain_over_limit stays 0: strain belongs to tissues).
+  EventCounts event_counts(InstrumentId id) const;
+  double time() const;                // s
+  std::uint64_t step_count() const;
+  /// FNV-1a hash of every tissue's positions and velocities, instrument poses and grasp sets:
+  /// equal inputs give equal hashes (same binary).
+  std::uint64_t state_hash() const;
+
+  // tissue access
+  const TissueModel& tissue_model(TissueId id) const;   // asserts on invalid id
+  const TissueState& tissue_state(TissueId id) const;   // asserts on invalid id
+  /// Max engineering strain (l-L)/L over a tissue's springs (0 for invalid ids).
+  double max_strain(TissueId id) const;
+
+  // instrument queries
+  InstrumentPose instrument_pose(InstrumentId id) const;
+  Vec3 instrument_tip(InstrumentId id) const;
+  /// Force on the instrument from contacts and grasps (N), after the last sub-step.
+  Vec3 instrument_force(InstrumentId id) const;
+  LocalForceModel force_model(InstrumentId id) const;
+  std::span<const GraspedNode> grasped_nodes(InstrumentId id) const;
+  int grasped_count(InstrumentId id) const;
+  /// Number of tissue nodes touching the instrument after the last sub-step.
+  int contact_count(InstrumentId id) const;
+  bool in_contact(InstrumentId id, TissueId tissue) const;
+
+  // region queries
+  TissueId region_tissue(RegionId id) const;             // null for a box/sphere without a tissue
+  std::span<const std::int32_t> region_nodes(RegionId id) const;
+  /// Current positions of the region's nodes, written into `out` (resized).
+  void region_node_positions(RegionId id, std::vector<Vec3>& out) const;
+  /// Box/sphere: geometric distance from `point` to the region (0 inside). Node set: distance to
+  /// the nearest current node position. m; +inf for invalid ids.
+  double distance_to_region(const Vec3& point, RegionId id) const;
+  double tip_distance_to_region(InstrumentId instrument, RegionId region) const;
+  /// Box/sphere: tip inside. Node set: tip within the region's tip_tolerance of a node.
+  bool tip_in_region(InstrumentId instrument, RegionId region) const;
+  /// Max strain over springs with both ends in the region's node set.
+  double max_strain(RegionId id) const;
+  /// Fraction (0..1) of the region's nodes not covered, seen along the camera view direction: a
+  /// region node is covered if a node of another tissue lies closer to the camera along the view
+  /// direction and within the region's cover_radius of its line of sight. 0 for empty regions.
+  double region_exposed_fraction(RegionId id) const;
+
+  // camera
+  /// Unit view direction of the scope (axis tilted by scope_angle), or (0,0,-1) without camera.
+  Vec3 camera_view_direction() const;
+
+  // render
+  /// Copies what a viewer needs into `out`. Allocates only when sizes grow (first call).
+  void fill_render_snapshot(RenderSnapshot& out) const;
+
+  const WorldDef& def() const;  // the validated def (models moved out: def().tissues[i].model is empty)
+
+  struct Impl;
+
+ private:
+  explicit World(std::unique_ptr<Impl> impl);
+  friend Result<World> create_world(WorldDef def);
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Validates the def and builds the world (tissues at rest, instruments at their initial tips, Bullet
+/// trees built). Errors name the object and field, e.g. "instrument 'grasper': shaft_radius must be
+/// > 0", "attachment 'edge': pair 3 node b = 400 out of range for tissue 'wall' (243 nodes)".
+Result<World> create_world(WorldDef def);
+
+/// Tip position for a handle offset through a port (pure fulcrum kinematics, m):
+/// handle = port + motion_scale * handle_offset; tip = handle + (shaft_length + jaw_length) * axis,
+/// axis = unit(port - handle). Mirrored (the tip moves opposite to the handle laterally) and scaled by
+/// (inside length / outside length).
+Vec3 fulcrum_tip(const InstrumentDef& def, const Vec3& handle_offset);
+
+}  // namespace trocar

@@ -1,0 +1,127 @@
+// CSV keyframe files for the scripted device (format in trocar/haptics/scripted_device.h).
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "trocar/haptics/scripted_device.h"
+
+namespace trocar::haptics {
+namespace {
+
+enum Column { kT, kX, kY, kZ, kQw, kQx, kQy, kQz, kJaw, kJawClose, kStaple, kCautery, kColumns };
+const char* const kNames[kColumns] = {"t",  "x",  "y",   "z",         "qw",          "qx",
+                                      "qy", "qz", "jaw", "jaw_close", "staple_fire", "cautery"};
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return {};
+  const auto e = s.find_last_not_of(" \t\r");
+  return s.substr(b, e - b + 1);
+}
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cell;
+  std::istringstream ss(line);
+  while (std::getline(ss, cell, ',')) out.push_back(trim(cell));
+  if (!line.empty() && line.back() == ',') out.emplace_back();
+  return out;
+}
+
+bool parse_number(const std::string& s, double* out) {
+  if (s.empty()) return false;
+  errno = 0;
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (end != s.c_str() + s.size() || errno == ERANGE || !std::isfinite(v)) return false;
+  *out = v;
+  return true;
+}
+
+}  // namespace
+
+Result<std::vector<Keyframe>> parse_keyframes_csv(const std::string& text, const std::string& source) {
+  std::istringstream in(text);
+  std::string line;
+  int line_no = 0;
+  int index[kColumns];
+  for (int& i : index) i = -1;
+  std::size_t ncols = 0;
+  bool have_header = false;
+  std::vector<Keyframe> keys;
+  auto err = [&](const std::string& what) {
+    return make_error(source + ":" + std::to_string(line_no), what);
+  };
+  while (std::getline(in, line)) {
+    ++line_no;
+    const std::string t = trim(line);
+    if (t.empty() || t[0] == '#') continue;
+    const std::vector<std::string> cells = split(t);
+    if (!have_header) {
+      for (std::size_t c = 0; c < cells.size(); ++c) {
+        int col = -1;
+        for (int k = 0; k < kColumns; ++k) {
+          if (cells[c] == kNames[k]) col = k;
+        }
+        if (col < 0) return err("unknown column '" + cells[c] + "' in the header");
+        if (index[col] >= 0) return err("column '" + cells[c] + "' appears twice");
+        index[col] = static_cast<int>(c);
+      }
+      for (int k : {kT, kX, kY, kZ}) {
+        if (index[k] < 0) return err(std::string("header lacks the required column '") + kNames[k] + "'");
+      }
+      const int nq = (index[kQw] >= 0) + (index[kQx] >= 0) + (index[kQy] >= 0) + (index[kQz] >= 0);
+      if (nq != 0 && nq != 4) return err("give all four of qw, qx, qy, qz or none");
+      ncols = cells.size();
+      have_header = true;
+      continue;
+    }
+    if (cells.size() != ncols) {
+      return err("expected " + std::to_string(ncols) + " values, found " +
+                 std::to_string(cells.size()));
+    }
+    double v[kColumns] = {0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0};
+    for (int k = 0; k < kColumns; ++k) {
+      if (index[k] < 0) continue;
+      const std::string& cell = cells[static_cast<std::size_t>(index[k])];
+      if (!parse_number(cell, &v[k])) {
+        return err(std::string("column '") + kNames[k] + "': '" + cell + "' is not a finite number");
+      }
+      if (k >= kJawClose && v[k] != 0.0 && v[k] != 1.0) {
+        return err(std::string("column '") + kNames[k] + "': button state must be 0 or 1");
+      }
+    }
+    Keyframe key;
+    key.t = v[kT];
+    key.position = {v[kX], v[kY], v[kZ]};
+    const Quat q{v[kQw], v[kQx], v[kQy], v[kQz]};
+    if (!(norm(q) > 1e-9)) return err("orientation quaternion is zero");
+    key.orientation = normalized(q);
+    key.jaw_angle = v[kJaw];
+    key.buttons = (v[kJawClose] != 0.0 ? kButtonJawClose : 0u) |
+                  (v[kStaple] != 0.0 ? kButtonStapleFire : 0u) |
+                  (v[kCautery] != 0.0 ? kButtonCautery : 0u);
+    if (!keys.empty() && !(key.t > keys.back().t)) {
+      return err("time " + cells[static_cast<std::size_t>(index[kT])] +
+                 " s is not after the previous keyframe's");
+    }
+    keys.push_back(key);
+  }
+  if (!have_header) return make_error(source, "empty file (no header row)");
+  if (keys.empty()) return make_error(source, "no keyframes after the header");
+  return keys;
+}
+
+Result<std::vector<Keyframe>> load_keyframes_csv(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return make_error(path, "cannot open the keyframe file");
+  std::ostringstream ss;
+  ss << f.rdbuf();
+  return parse_keyframes_csv(ss.str(), path);
+}
+
+}  // namespace trocar::haptics

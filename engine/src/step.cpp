@@ -1,0 +1,161 @@
+// step(): explicit integrators and the dispatch to the implicit one.
+#include "trocar/step.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "step_workspace.h"
+
+namespace trocar {
+
+StepWorkspace::StepWorkspace() : impl_(std::make_unique<Impl>()) {}
+StepWorkspace::~StepWorkspace() = default;
+StepWorkspace::StepWorkspace(StepWorkspace&&) noexcept = default;
+StepWorkspace& StepWorkspace::operator=(StepWorkspace&&) noexcept = default;
+
+void StepWorkspace::Impl::prepare(const TissueModel& model) {
+  const auto n = static_cast<std::size_t>(model.node_count());
+  if (force.size() != n) {
+    force.assign(n, Vec3{});
+    x_new.assign(n, Vec3{});
+    v_new.assign(n, Vec3{});
+    rhs.assign(3 * n, 0.0);
+    delta.assign(3 * n, 0.0);
+    fixed.assign(n, 0);
+    ldlt_analyzed = false;
+  }
+  for (std::size_t i = 0; i < n; ++i) fixed[i] = model.node_kind[i] != NodeKind::kFree ? 1 : 0;
+}
+
+const char* integrator_name(Integrator integrator) {
+  switch (integrator) {
+    case Integrator::kForwardEulerWang: return "forward-euler-wang";
+    case Integrator::kSymplecticEuler: return "symplectic-euler";
+    case Integrator::kVelocityVerlet: return "velocity-verlet";
+    case Integrator::kImplicitEuler: return "implicit-euler";
+  }
+  return "unknown";
+}
+
+bool parse_integrator(const char* name, Integrator* out) {
+  for (Integrator i : {Integrator::kForwardEulerWang, Integrator::kSymplecticEuler,
+                       Integrator::kVelocityVerlet, Integrator::kImplicitEuler}) {
+    if (std::strcmp(name, integrator_name(i)) == 0) {
+      *out = i;
+      return true;
+    }
+  }
+  return false;
+}
+
+namespace detail {
+// implicit_euler.cpp
+void implicit_euler_substep(const TissueModel& model, TissueState& state, const StepInputs& inputs,
+                            const ImplicitSettings& settings, double h, StepWorkspace::Impl& ws,
+                            StepReport& report);
+}  // namespace detail
+
+namespace {
+
+// Moves pinned and kinematic nodes over one sub-step: pinned stay with zero velocity, kinematic
+// advance by the velocity the host set.
+void advance_constrained_nodes(const TissueModel& model, TissueState& s, double h) {
+  const std::int32_t n = model.node_count();
+  for (std::int32_t i = 0; i < n; ++i) {
+    const auto u = static_cast<std::size_t>(i);
+    switch (model.node_kind[u]) {
+      case NodeKind::kFree: break;
+      case NodeKind::kPinned: s.vel[u] = Vec3{}; break;
+      case NodeKind::kKinematic: s.pos[u] += s.vel[u] * h; break;
+    }
+  }
+}
+
+void forces_at(const TissueModel& model, const TissueState& s, const StepInputs& inputs,
+               std::vector<Vec3>& force) {
+  compute_forces(model, s.pos, s.vel, s.external_force, inputs, force);
+}
+
+void explicit_substep(const TissueModel& model, TissueState& s, const StepInputs& inputs,
+                      Integrator integrator, double h, StepWorkspace::Impl& ws) {
+  const std::int32_t n = model.node_count();
+  const NodeKind* kind = model.node_kind.data();
+  const double* mass = model.node_mass.data();
+  std::vector<Vec3>& f = ws.force;
+  forces_at(model, s, inputs, f);
+  switch (integrator) {
+    case Integrator::kForwardEulerWang:
+      // (2.7)-(2.8) as printed: P(n+1) = P(n) + T V(n), then V(n+1) = V(n) + T A(n).
+      for (std::int32_t i = 0; i < n; ++i) {
+        const auto u = static_cast<std::size_t>(i);
+        if (kind[u] != NodeKind::kFree) continue;
+        s.pos[u] += s.vel[u] * h;
+        s.vel[u] += f[u] * (h / mass[u]);
+      }
+      break;
+    case Integrator::kSymplecticEuler:
+      for (std::int32_t i = 0; i < n; ++i) {
+        const auto u = static_cast<std::size_t>(i);
+        if (kind[u] != NodeKind::kFree) continue;
+        s.vel[u] += f[u] * (h / mass[u]);
+        s.pos[u] += s.vel[u] * h;
+      }
+      break;
+    case Integrator::kVelocityVerlet: {
+      // kick (half), drift, recompute, kick (half); velocity-dependent forces in the second
+      // evaluation use the half-step velocity.
+      for (std::int32_t i = 0; i < n; ++i) {
+        const auto u = static_cast<std::size_t>(i);
+        if (kind[u] != NodeKind::kFree) continue;
+        s.vel[u] += f[u] * (0.5 * h / mass[u]);
+        s.pos[u] += s.vel[u] * h;
+      }
+      advance_constrained_nodes(model, s, h);
+      forces_at(model, s, inputs, f);
+      for (std::int32_t i = 0; i < n; ++i) {
+        const auto u = static_cast<std::size_t>(i);
+        if (kind[u] != NodeKind::kFree) continue;
+        s.vel[u] += f[u] * (0.5 * h / mass[u]);
+      }
+      return;  // constrained nodes already advanced
+    }
+    case Integrator::kImplicitEuler: break;  // not explicit
+  }
+  advance_constrained_nodes(model, s, h);
+}
+
+}  // namespace
+
+StepReport step(const TissueModel& model, TissueState& state, const StepInputs& inputs,
+                const StepSettings& settings, StepWorkspace& workspace) {
+  StepReport report;
+  const int substeps = settings.substeps < 1 ? 1 : settings.substeps;
+  if (!(settings.dt > 0.0) || !std::isfinite(settings.dt)) {
+    report.flags |= kStepBadInput;
+    return report;
+  }
+  StepWorkspace::Impl& ws = workspace.impl();
+  ws.prepare(model);
+  const double h = settings.dt / substeps;
+  for (int sub = 0; sub < substeps; ++sub) {
+    if (settings.integrator == Integrator::kImplicitEuler)
+      detail::implicit_euler_substep(model, state, inputs, settings.implicit, h, ws, report);
+    else
+      explicit_substep(model, state, inputs, settings.integrator, h, ws);
+  }
+  // the last force evaluation is the output (state.force has nnode entries after
+  // make_rest_state; resize only if the host built the state by hand)
+  if (state.force.size() != ws.force.size()) state.force.resize(ws.force.size());
+  std::copy(ws.force.begin(), ws.force.end(), state.force.begin());
+  state.time += settings.dt;
+  state.step_count += 1;
+  // a non-finite force (e.g. a NaN external force) counts even if the solver kept the positions
+  // finite, so that the guard and the host learn about the bad input
+  bool forces_finite = true;
+  for (const Vec3& f : state.force) forces_finite = forces_finite && is_finite(f);
+  if (!forces_finite || !state_is_finite(state)) report.flags |= kStepNonFinite;
+  return report;
+}
+
+}  // namespace trocar

@@ -1,0 +1,640 @@
+// World: creation (validation of WorldDef), lookup and queries. Stepping is in world_step.cpp.
+#include "trocar/world.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cassert>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <set>
+#include <utility>
+
+#include "world_impl.h"
+
+namespace trocar {
+
+namespace {
+
+std::atomic<std::uint32_t> g_world_serial{0};
+
+bool finite3(const Vec3& v) { return is_finite(v); }
+
+Error obj_error(const char* kind, const std::string& name, std::size_t index, const std::string& what) {
+  std::string where(kind);
+  if (name.empty()) {
+    where.append(" #").append(std::to_string(index));
+  } else {
+    where.append(" '").append(name).append("'");
+  }
+  return make_error(std::move(where), what);
+}
+
+bool positive(double v) { return std::isfinite(v) && v > 0.0; }
+bool non_negative(double v) { return std::isfinite(v) && v >= 0.0; }
+
+Vec3 normalized(const Vec3& v) {
+  const double n = norm(v);
+  return n > 0.0 ? v / n : v;
+}
+
+// rotate v about unit axis k by angle (Rodrigues)
+Vec3 rotate(const Vec3& v, const Vec3& k, double angle) {
+  const double c = std::cos(angle), s = std::sin(angle);
+  return c * v + s * cross(k, v) + (1.0 - c) * dot(k, v) * k;
+}
+
+const std::string& empty_string() {
+  static const std::string s;
+  return s;
+}
+
+}  // namespace
+
+World::World(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+World::World(World&&) noexcept = default;
+World& World::operator=(World&&) noexcept = default;
+World::~World() = default;
+
+Result<World> create_world(WorldDef def) {
+  auto w = std::make_unique<World::Impl>();
+  w->serial = ++g_world_serial;
+  if (w->serial == 0) w->serial = ++g_world_serial;  // 0 is the null world
+
+  if (!finite3(def.gravity)) return make_error("world", "gravity must be finite");
+  if (!(def.max_tool_travel >= 0.0) || !std::isfinite(def.max_tool_travel))
+    return make_error("world", "max_tool_travel must be >= 0");
+  if (def.max_collision_substeps < 1) return make_error("world", "max_collision_substeps must be >= 1");
+
+  // tissues
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < def.tissues.size(); ++i) {
+    TissueDef& td = def.tissues[i];
+    if (td.name.empty()) return obj_error("tissue", td.name, i, "name is required");
+    if (!names.insert(td.name).second) return obj_error("tissue", td.name, i, "duplicate name");
+    if (td.model.name.empty()) td.model.name = td.name;
+    if (Result<void> r = validate_model(td.model); !r.ok())
+      return obj_error("tissue", td.name, i, "model: " + r.error().message());
+    if (td.settings.substeps < 1) return obj_error("tissue", td.name, i, "settings.substeps must be >= 1");
+    if (!std::isfinite(td.gravity_scale)) return obj_error("tissue", td.name, i, "gravity_scale must be finite");
+    if (!non_negative(td.contact_stiffness)) return obj_error("tissue", td.name, i, "contact_stiffness must be >= 0");
+    if (!non_negative(td.contact_damping)) return obj_error("tissue", td.name, i, "contact_damping must be >= 0");
+    if (!non_negative(td.contact_margin)) return obj_error("tissue", td.name, i, "contact_margin must be >= 0");
+    if (!non_negative(td.tear_strain)) return obj_error("tissue", td.name, i, "tear_strain must be >= 0");
+  }
+  auto tissue_index = [&def](const std::string& name) -> std::int32_t {
+    for (std::size_t i = 0; i < def.tissues.size(); ++i)
+      if (def.tissues[i].name == name) return static_cast<std::int32_t>(i);
+    return -1;
+  };
+
+  // attachments
+  for (std::size_t i = 0; i < def.attachments.size(); ++i) {
+    const TissueAttachmentDef& ad = def.attachments[i];
+    const std::int32_t a = tissue_index(ad.tissue_a), b = tissue_index(ad.tissue_b);
+    if (a < 0) return obj_error("attachment", ad.name, i, "tissue_a: unknown tissue '" + ad.tissue_a + "'");
+    if (b < 0) return obj_error("attachment", ad.name, i, "tissue_b: unknown tissue '" + ad.tissue_b + "'");
+    if (a == b) return obj_error("attachment", ad.name, i, "tissue_a and tissue_b must differ");
+    if (!non_negative(ad.stiffness)) return obj_error("attachment", ad.name, i, "stiffness must be >= 0");
+    if (!non_negative(ad.damping)) return obj_error("attachment", ad.name, i, "damping must be >= 0");
+    const std::int32_t na = def.tissues[static_cast<std::size_t>(a)].model.node_count();
+    const std::int32_t nb = def.tissues[static_cast<std::size_t>(b)].model.node_count();
+    for (std::size_t k = 0; k < ad.node_pairs.size(); ++k) {
+      const NodePair p = ad.node_pairs[k];
+      if (p.a < 0 || p.a >= na)
+        return obj_error("attachment", ad.name, i,
+                         "pair " + std::to_string(k) + " node a = " + std::to_string(p.a) +
+                             " out of range for tissue '" + ad.tissue_a + "' (" + std::to_string(na) + " nodes)");
+      if (p.b < 0 || p.b >= nb)
+        return obj_error("attachment", ad.name, i,
+                         "pair " + std::to_string(k) + " node b = " + std::to_string(p.b) +
+                             " out of range for tissue '" + ad.tissue_b + "' (" + std::to_string(nb) + " nodes)");
+    }
+  }
+
+  // instruments
+  names.clear();
+  for (std::size_t i = 0; i < def.instruments.size(); ++i) {
+    const InstrumentDef& d = def.instruments[i];
+    if (d.name.empty()) return obj_error("instrument", d.name, i, "name is required");
+    if (!names.insert(d.name).second) return obj_error("instrument", d.name, i, "duplicate name");
+    if (!finite3(d.port)) return obj_error("instrument", d.name, i, "port must be finite");
+    if (!positive(d.shaft_length)) return obj_error("instrument", d.name, i, "shaft_length must be > 0");
+    if (!positive(d.shaft_radius)) return obj_error("instrument", d.name, i, "shaft_radius must be > 0");
+    if (!positive(d.jaw_length)) return obj_error("instrument", d.name, i, "jaw_length must be > 0");
+    if (!positive(d.jaw_radius)) return obj_error("instrument", d.name, i, "jaw_radius must be > 0");
+    if (!(d.jaw_opening >= 0.0 && d.jaw_opening < 3.0))
+      return obj_error("instrument", d.name, i, "jaw_opening must be in [0, 3) rad");
+    if (!positive(d.motion_scale)) return obj_error("instrument", d.name, i, "motion_scale must be > 0");
+    if (!finite3(d.initial_tip) || norm(d.initial_tip - d.port) < 1e-3)
+      return obj_error("instrument", d.name, i, "initial_tip must be finite and at least 1 mm from the port");
+    if (norm(d.initial_tip - d.port) >= d.shaft_length + d.jaw_length)
+      return obj_error("instrument", d.name, i, "initial_tip is farther from the port than the instrument is long");
+    if (!non_negative(d.grasp_stiffness)) return obj_error("instrument", d.name, i, "grasp_stiffness must be >= 0");
+    if (!non_negative(d.grasp_damping)) return obj_error("instrument", d.name, i, "grasp_damping must be >= 0");
+    if (!non_negative(d.grasp_margin)) return obj_error("instrument", d.name, i, "grasp_margin must be >= 0");
+    if (!non_negative(d.force_threshold)) return obj_error("instrument", d.name, i, "force_threshold must be >= 0");
+  }
+
+  // camera
+  if (def.camera.present) {
+    const CameraDef& c = def.camera;
+    if (!finite3(c.port)) return make_error("camera", "port must be finite");
+    if (!finite3(c.direction) || norm(c.direction) < 1e-12) return make_error("camera", "direction must be non-zero");
+    if (!finite3(c.up) || norm(cross(c.up, c.direction)) < 1e-9)
+      return make_error("camera", "up must be non-zero and not parallel to direction");
+    if (!(c.scope_angle >= 0.0 && c.scope_angle < 1.6)) return make_error("camera", "scope_angle must be in [0, 1.6) rad");
+    if (!(c.fov > 0.0 && c.fov < 3.1)) return make_error("camera", "fov must be in (0, 3.1) rad");
+  }
+
+  // regions
+  names.clear();
+  for (std::size_t i = 0; i < def.regions.size(); ++i) {
+    const RegionDef& r = def.regions[i];
+    if (r.name.empty()) return obj_error("region", r.name, i, "name is required");
+    if (!names.insert(r.name).second) return obj_error("region", r.name, i, "duplicate name");
+    const std::int32_t t = r.tissue.empty() ? -1 : tissue_index(r.tissue);
+    if (!r.tissue.empty() && t < 0) return obj_error("region", r.name, i, "tissue: unknown tissue '" + r.tissue + "'");
+    if (r.shape == RegionShape::kNodes) {
+      if (t < 0) return obj_error("region", r.name, i, "tissue is required for a node-set region");
+      if (r.nodes.empty()) return obj_error("region", r.name, i, "nodes must not be empty");
+      const std::int32_t nn = def.tissues[static_cast<std::size_t>(t)].model.node_count();
+      for (std::size_t k = 0; k < r.nodes.size(); ++k)
+        if (r.nodes[k] < 0 || r.nodes[k] >= nn)
+          return obj_error("region", r.name, i,
+                           "nodes[" + std::to_string(k) + "] = " + std::to_string(r.nodes[k]) +
+                               " out of range for tissue '" + r.tissue + "' (" + std::to_string(nn) + " nodes)");
+    } else if (r.shape == RegionShape::kBox) {
+      if (!finite3(r.box_min) || !finite3(r.box_max) || r.box_min.x > r.box_max.x ||
+          r.box_min.y > r.box_max.y || r.box_min.z > r.box_max.z)
+        return obj_error("region", r.name, i, "box_min must be <= box_max (finite)");
+    } else {
+      if (!finite3(r.center) || !positive(r.radius)) return obj_error("region", r.name, i, "sphere needs a finite center and radius > 0");
+    }
+    if (!non_negative(r.tip_tolerance)) return obj_error("region", r.name, i, "tip_tolerance must be >= 0");
+    if (!non_negative(r.cover_radius)) return obj_error("region", r.name, i, "cover_radius must be >= 0");
+  }
+
+  // ---- build the runtime ----
+  const std::size_t ntissue = def.tissues.size();
+  w->tissues.resize(ntissue);
+  for (std::size_t i = 0; i < ntissue; ++i) {
+    TissueDef& td = def.tissues[i];
+    detail::TissueRuntime& t = w->tissues[i];
+    t.model = std::move(td.model);
+    td.model = TissueModel{};
+    t.model.name = td.name;
+    t.state = make_rest_state(t.model);
+    t.settings = td.settings;
+    t.gravity_scale = td.gravity_scale;
+    t.collide = td.collide;
+    t.contact_stiffness = td.contact_stiffness;
+    t.contact_damping = td.contact_damping;
+    t.contact_margin = td.contact_margin;
+    t.tear_strain = td.tear_strain;
+    // surface nodes: those on surface triangles, or every node of a model without triangles
+    std::vector<std::uint8_t> on(static_cast<std::size_t>(t.model.node_count()), 0);
+    double edge_sum = 0.0;
+    std::size_t edge_n = 0;
+    for (const Triangle& tri : t.model.surface_triangles) {
+      for (int k = 0; k < 3; ++k) {
+        on[static_cast<std::size_t>(tri.v[k])] = 1;
+        edge_sum += norm(t.model.node_rest_pos[static_cast<std::size_t>(tri.v[k])] -
+                         t.model.node_rest_pos[static_cast<std::size_t>(tri.v[(k + 1) % 3])]);
+        ++edge_n;
+      }
+    }
+    if (t.model.surface_triangles.empty()) {
+      std::fill(on.begin(), on.end(), 1);
+      for (std::size_t s = 0; s < t.model.spring_nodes.size(); ++s) {
+        if (t.model.spring_role[s] != SpringRole::kStructural) continue;
+        edge_sum += t.model.spring_rest_length[s];
+        ++edge_n;
+      }
+    }
+    for (std::size_t n = 0; n < on.size(); ++n)
+      if (on[n] != 0) t.surface_nodes.push_back(static_cast<std::int32_t>(n));
+    // contact samples: surface nodes and triangle centroids, each a sphere of 0.4 x the mean
+    // surface edge; with the centroids, the spheres cover the surface without gaps a thin tool
+    // could slip through
+    t.node_radius = edge_n > 0 ? 0.4 * edge_sum / static_cast<double>(edge_n) : 0.001;
+    t.held.assign(on.size(), 0);
+    t.sample_pos.resize(t.surface_nodes.size() + t.model.surface_triangles.size());
+    t.sample_normal.resize(t.sample_pos.size());
+    t.node_sample.assign(on.size(), -1);
+    for (std::size_t k = 0; k < t.surface_nodes.size(); ++k)
+      t.node_sample[static_cast<std::size_t>(t.surface_nodes[k])] = static_cast<std::int32_t>(k);
+    t.closed_surface = !t.model.tetrahedra.empty() || t.surface_nodes.size() < on.size();
+    for (std::size_t k = 0; k < t.surface_nodes.size(); ++k)
+      t.sample_pos[k] = t.state.pos[static_cast<std::size_t>(t.surface_nodes[k])];
+    for (std::size_t k = 0; k < t.model.surface_triangles.size(); ++k) {
+      const Triangle& tri = t.model.surface_triangles[k];
+      t.sample_pos[t.surface_nodes.size() + k] =
+          (t.state.pos[static_cast<std::size_t>(tri.v[0])] + t.state.pos[static_cast<std::size_t>(tri.v[1])] +
+           t.state.pos[static_cast<std::size_t>(tri.v[2])]) / 3.0;
+    }
+    if (t.collide) t.tree->build(t.sample_pos, t.node_radius);
+    t.spring_strain.assign(t.model.spring_nodes.size(), 0.0);
+    t.spring_over.assign(t.model.spring_nodes.size(), 0);
+    t.node_strain.assign(on.size(), 0.0f);
+  }
+  for (const TissueAttachmentDef& ad : def.attachments) {
+    const std::int32_t a = tissue_index(ad.tissue_a), b = tissue_index(ad.tissue_b);
+    for (const NodePair& p : ad.node_pairs) {
+      detail::InterAttachment ia;
+      ia.tissue_a = a;
+      ia.tissue_b = b;
+      ia.node_a = p.a;
+      ia.node_b = p.b;
+      ia.rest_offset = w->tissues[static_cast<std::size_t>(a)].model.node_rest_pos[static_cast<std::size_t>(p.a)] -
+                       w->tissues[static_cast<std::size_t>(b)].model.node_rest_pos[static_cast<std::size_t>(p.b)];
+      ia.stiffness = ad.stiffness;
+      ia.damping = ad.damping;
+      w->inter.push_back(ia);
+    }
+  }
+  for (std::size_t i = 0; i < ntissue; ++i) {
+    std::size_t count = 0;
+    for (const detail::InterAttachment& ia : w->inter)
+      if (ia.tissue_a == static_cast<std::int32_t>(i) || ia.tissue_b == static_cast<std::int32_t>(i)) ++count;
+    w->tissues[i].attachments.reserve(count + 256);
+  }
+
+  w->instruments.resize(def.instruments.size());
+  for (std::size_t i = 0; i < def.instruments.size(); ++i) {
+    detail::InstrumentRuntime& inst = w->instruments[i];
+    inst.def = def.instruments[i];
+    const Vec3 axis = normalized(inst.def.initial_tip - inst.def.port);
+    const Vec3 handle = inst.def.initial_tip - (inst.def.shaft_length + inst.def.jaw_length) * axis;
+    inst.input.handle_offset = (handle - inst.def.port) / inst.def.motion_scale;
+    inst.applied = inst.input;
+    inst.pose = detail::compute_instrument_pose(inst.def, inst.input.handle_offset, 0.0, false);
+    inst.contact_per_tissue.assign(ntissue, 0);
+    inst.prev_contact_per_tissue.assign(ntissue, 0);
+    inst.grasps.reserve(256);
+    inst.grasped_public.reserve(256);
+    inst.force_model.x0 = inst.pose.tip;
+  }
+  w->prev_poses.resize(def.instruments.size());
+  for (std::size_t i = 0; i < def.instruments.size(); ++i) w->prev_poses[i] = w->instruments[i].pose;
+
+  if (def.camera.present) {
+    const Vec3 axis = normalized(def.camera.direction);
+    const Vec3 side = normalized(cross(axis, def.camera.up));
+    // tilt the view towards `up`: rotating the axis about (axis x up) by +scope_angle moves it to up
+    w->view_direction = normalized(rotate(axis, side, def.camera.scope_angle));
+    w->view_up = normalized(cross(side, w->view_direction));
+  }
+
+  w->regions.resize(def.regions.size());
+  for (std::size_t i = 0; i < def.regions.size(); ++i) {
+    detail::RegionRuntime& r = w->regions[i];
+    r.def = def.regions[i];
+    r.tissue = r.def.tissue.empty() ? -1 : tissue_index(r.def.tissue);
+    if (r.def.shape == RegionShape::kNodes) {
+      r.nodes = r.def.nodes;
+      std::sort(r.nodes.begin(), r.nodes.end());
+      r.nodes.erase(std::unique(r.nodes.begin(), r.nodes.end()), r.nodes.end());
+    } else if (r.tissue >= 0) {
+      const TissueModel& m = w->tissues[static_cast<std::size_t>(r.tissue)].model;
+      for (std::int32_t n = 0; n < m.node_count(); ++n) {
+        const Vec3& p = m.node_rest_pos[static_cast<std::size_t>(n)];
+        const bool in = r.def.shape == RegionShape::kBox
+                            ? (p.x >= r.def.box_min.x && p.x <= r.def.box_max.x && p.y >= r.def.box_min.y &&
+                               p.y <= r.def.box_max.y && p.z >= r.def.box_min.z && p.z <= r.def.box_max.z)
+                            : norm(p - r.def.center) <= r.def.radius;
+        if (in) r.nodes.push_back(n);
+      }
+    }
+    if (r.tissue >= 0) {
+      const TissueModel& m = w->tissues[static_cast<std::size_t>(r.tissue)].model;
+      std::vector<std::uint8_t> in(static_cast<std::size_t>(m.node_count()), 0);
+      for (std::int32_t n : r.nodes) in[static_cast<std::size_t>(n)] = 1;
+      for (std::size_t s = 0; s < m.spring_nodes.size(); ++s)
+        if (in[static_cast<std::size_t>(m.spring_nodes[s].a)] && in[static_cast<std::size_t>(m.spring_nodes[s].b)])
+          r.springs.push_back(static_cast<std::int32_t>(s));
+    }
+  }
+
+  w->contacts.reserve(1024);
+  w->grasp_springs.reserve(256);
+  w->candidates.reserve(1024);
+  w->ev_contact_begin.reserve(16);
+  w->ev_contact_end.reserve(16);
+  w->ev_grasp.reserve(16);
+  w->ev_release.reserve(16);
+  w->ev_grasp_missed.reserve(16);
+  w->ev_strain.reserve(256);
+  w->ev_force.reserve(16);
+  w->def = std::move(def);
+  return World(std::move(w));
+}
+
+// ---- lookup ----
+
+TissueId World::find_tissue(std::string_view name) const {
+  for (std::size_t i = 0; i < impl_->tissues.size(); ++i)
+    if (impl_->tissues[i].model.name == name) return impl_->tissue_id(static_cast<std::int32_t>(i));
+  return {};
+}
+InstrumentId World::find_instrument(std::string_view name) const {
+  for (std::size_t i = 0; i < impl_->instruments.size(); ++i)
+    if (impl_->instruments[i].def.name == name) return impl_->instrument_id(static_cast<std::int32_t>(i));
+  return {};
+}
+RegionId World::find_region(std::string_view name) const {
+  for (std::size_t i = 0; i < impl_->regions.size(); ++i)
+    if (impl_->regions[i].def.name == name) return {static_cast<std::uint32_t>(i) + 1u, impl_->serial};
+  return {};
+}
+bool World::is_valid(TissueId id) const { return impl_->index(id) >= 0; }
+bool World::is_valid(InstrumentId id) const { return impl_->index(id) >= 0; }
+bool World::is_valid(RegionId id) const { return impl_->index(id) >= 0; }
+int World::tissue_count() const { return static_cast<int>(impl_->tissues.size()); }
+int World::instrument_count() const { return static_cast<int>(impl_->instruments.size()); }
+int World::region_count() const { return static_cast<int>(impl_->regions.size()); }
+TissueId World::tissue_at(int i) const { return i >= 0 && i < tissue_count() ? impl_->tissue_id(i) : TissueId{}; }
+InstrumentId World::instrument_at(int i) const {
+  return i >= 0 && i < instrument_count() ? impl_->instrument_id(i) : InstrumentId{};
+}
+RegionId World::region_at(int i) const {
+  return i >= 0 && i < region_count() ? RegionId{static_cast<std::uint32_t>(i) + 1u, impl_->serial} : RegionId{};
+}
+const std::string& World::name(TissueId id) const {
+  const std::int32_t i = impl_->index(id);
+  return i >= 0 ? impl_->tissues[static_cast<std::size_t>(i)].model.name : empty_string();
+}
+const std::string& World::name(InstrumentId id) const {
+  const std::int32_t i = impl_->index(id);
+  return i >= 0 ? impl_->instruments[static_cast<std::size_t>(i)].def.name : empty_string();
+}
+const std::string& World::name(RegionId id) const {
+  const std::int32_t i = impl_->index(id);
+  return i >= 0 ? impl_->regions[static_cast<std::size_t>(i)].def.name : empty_string();
+}
+
+// ---- input ----
+
+void World::set_instrument_input(InstrumentId id, const InstrumentInput& input) {
+  const std::int32_t i = impl_->index(id);
+  if (i < 0 || !finite3(input.handle_offset) || !std::isfinite(input.roll)) return;
+  impl_->instruments[static_cast<std::size_t>(i)].input = input;
+}
+const InstrumentInput& World::instrument_input(InstrumentId id) const {
+  static const InstrumentInput none;
+  const std::int32_t i = impl_->index(id);
+  return i >= 0 ? impl_->instruments[static_cast<std::size_t>(i)].input : none;
+}
+InstrumentInput World::input_for_tip(InstrumentId id, const Vec3& tip, double roll, bool jaw_closed) const {
+  InstrumentInput in;
+  in.roll = roll;
+  in.jaw_closed = jaw_closed;
+  const std::int32_t i = impl_->index(id);
+  if (i < 0) return in;
+  const InstrumentDef& d = impl_->instruments[static_cast<std::size_t>(i)].def;
+  Vec3 dir = tip - d.port;
+  if (norm(dir) < 1e-9) dir = impl_->instruments[static_cast<std::size_t>(i)].pose.axis;
+  const Vec3 axis = normalized(dir);
+  const Vec3 handle = tip - (d.shaft_length + d.jaw_length) * axis;
+  in.handle_offset = (handle - d.port) / d.motion_scale;
+  return in;
+}
+
+// ---- events and state ----
+
+StepEvents World::events() const {
+  const Impl& w = *impl_;
+  return StepEvents{w.ev_contact_begin, w.ev_contact_end, w.ev_grasp, w.ev_release,
+                    w.ev_grasp_missed, w.ev_strain, w.ev_force};
+}
+EventCounts World::event_counts() const { return impl_->counts; }
+EventCounts World::event_counts(InstrumentId id) const {
+  const std::int32_t i = impl_->index(id);
+  return i >= 0 ? impl_->instruments[static_cast<std::size_t>(i)].counts : EventCounts{};
+}
+double World::time() const { return impl_->time; }
+std::uint64_t World::step_count() const { return impl_->step_count; }
+
+namespace {
+void fnv(std::uint64_t& h, const void* data, std::size_t n) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < n; ++i) {
+    h ^= p[i];
+    h *= 1099511628211ull;
+  }
+}
+}  // namespace
+
+std::uint64_t World::state_hash() const {
+  std::uint64_t h = 1469598103934665603ull;
+  for (const detail::TissueRuntime& t : impl_->tissues) {
+    fnv(h, t.state.pos.data(), t.state.pos.size() * sizeof(Vec3));
+    fnv(h, t.state.vel.data(), t.state.vel.size() * sizeof(Vec3));
+  }
+  for (const detail::InstrumentRuntime& inst : impl_->instruments) {
+    fnv(h, &inst.pose.tip, sizeof(Vec3));
+    fnv(h, &inst.pose.axis, sizeof(Vec3));
+    fnv(h, &inst.force, sizeof(Vec3));
+    for (const detail::GraspRecord& g : inst.grasps) {
+      fnv(h, &g.tissue, sizeof(g.tissue));
+      fnv(h, &g.node, sizeof(g.node));
+    }
+  }
+  return h;
+}
+
+const TissueModel& World::tissue_model(TissueId id) const {
+  const std::int32_t i = impl_->index(id);
+  assert(i >= 0 && "tissue_model: invalid TissueId");
+  return impl_->tissues[static_cast<std::size_t>(std::max(i, 0))].model;
+}
+const TissueState& World::tissue_state(TissueId id) const {
+  const std::int32_t i = impl_->index(id);
+  assert(i >= 0 && "tissue_state: invalid TissueId");
+  return impl_->tissues[static_cast<std::size_t>(std::max(i, 0))].state;
+}
+double World::max_strain(TissueId id) const {
+  const std::int32_t i = impl_->index(id);
+  return i >= 0 ? impl_->tissues[static_cast<std::size_t>(i)].max_strain : 0.0;
+}
+
+// ---- instruments ----
+
+InstrumentPose World::instrument_pose(InstrumentId id) const {
+  const std::int32_t i = impl_->index(id);
+  return i >= 0 ? impl_->instruments[static_cast<std::size_t>(i)].pose : InstrumentPose{};
+}
+Vec3 World::instrument_tip(InstrumentId id) const { return instrument_pose(id).tip; }
+Vec3 World::instrument_force(InstrumentId id) const {
+  const std::int32_t i = impl_->index(id);
+  return i >= 0 ? impl_->instruments[static_cast<std::size_t>(i)].force : Vec3{};
+}
+LocalForceModel World::force_model(InstrumentId id) const {
+  const std::int32_t i = impl_->index(id);
+  return i >= 0 ? impl_->instruments[static_cast<std::size_t>(i)].force_model : LocalForceModel{};
+}
+std::span<const GraspedNode> World::grasped_nodes(InstrumentId id) const {
+  const std::int32_t i = impl_->index(id);
+  if (i < 0) return {};
+  const auto& v = impl_->instruments[static_cast<std::size_t>(i)].grasped_public;
+  return {v.data(), v.size()};
+}
+int World::grasped_count(InstrumentId id) const { return static_cast<int>(grasped_nodes(id).size()); }
+int World::contact_count(InstrumentId id) const {
+  const std::int32_t i = impl_->index(id);
+  return i >= 0 ? impl_->instruments[static_cast<std::size_t>(i)].contact_count : 0;
+}
+bool World::in_contact(InstrumentId id, TissueId tissue) const {
+  const std::int32_t i = impl_->index(id), t = impl_->index(tissue);
+  if (i < 0 || t < 0) return false;
+  return impl_->instruments[static_cast<std::size_t>(i)].contact_per_tissue[static_cast<std::size_t>(t)] > 0;
+}
+
+// ---- regions ----
+
+TissueId World::region_tissue(RegionId id) const {
+  const std::int32_t i = impl_->index(id);
+  if (i < 0) return {};
+  const std::int32_t t = impl_->regions[static_cast<std::size_t>(i)].tissue;
+  return t >= 0 ? impl_->tissue_id(t) : TissueId{};
+}
+std::span<const std::int32_t> World::region_nodes(RegionId id) const {
+  const std::int32_t i = impl_->index(id);
+  if (i < 0) return {};
+  const auto& v = impl_->regions[static_cast<std::size_t>(i)].nodes;
+  return {v.data(), v.size()};
+}
+void World::region_node_positions(RegionId id, std::vector<Vec3>& out) const {
+  out.clear();
+  const std::int32_t i = impl_->index(id);
+  if (i < 0) return;
+  const detail::RegionRuntime& r = impl_->regions[static_cast<std::size_t>(i)];
+  if (r.tissue < 0) return;
+  const TissueState& s = impl_->tissues[static_cast<std::size_t>(r.tissue)].state;
+  for (std::int32_t n : r.nodes) out.push_back(s.pos[static_cast<std::size_t>(n)]);
+}
+double World::distance_to_region(const Vec3& p, RegionId id) const {
+  const std::int32_t i = impl_->index(id);
+  if (i < 0) return std::numeric_limits<double>::infinity();
+  const detail::RegionRuntime& r = impl_->regions[static_cast<std::size_t>(i)];
+  switch (r.def.shape) {
+    case RegionShape::kBox: {
+      Vec3 d;
+      for (int k = 0; k < 3; ++k) d[k] = std::max({r.def.box_min[k] - p[k], 0.0, p[k] - r.def.box_max[k]});
+      return norm(d);
+    }
+    case RegionShape::kSphere:
+      return std::max(0.0, norm(p - r.def.center) - r.def.radius);
+    case RegionShape::kNodes: {
+      const TissueState& s = impl_->tissues[static_cast<std::size_t>(r.tissue)].state;
+      double best = std::numeric_limits<double>::infinity();
+      for (std::int32_t n : r.nodes) best = std::min(best, norm(p - s.pos[static_cast<std::size_t>(n)]));
+      return best;
+    }
+  }
+  return std::numeric_limits<double>::infinity();
+}
+double World::tip_distance_to_region(InstrumentId instrument, RegionId region) const {
+  if (!is_valid(instrument)) return std::numeric_limits<double>::infinity();
+  return distance_to_region(instrument_tip(instrument), region);
+}
+bool World::tip_in_region(InstrumentId instrument, RegionId region) const {
+  const std::int32_t i = impl_->index(region);
+  if (i < 0 || !is_valid(instrument)) return false;
+  const detail::RegionRuntime& r = impl_->regions[static_cast<std::size_t>(i)];
+  const double d = tip_distance_to_region(instrument, region);
+  return r.def.shape == RegionShape::kNodes ? d <= r.def.tip_tolerance : d <= 0.0;
+}
+double World::max_strain(RegionId id) const {
+  const std::int32_t i = impl_->index(id);
+  if (i < 0) return 0.0;
+  const detail::RegionRuntime& r = impl_->regions[static_cast<std::size_t>(i)];
+  if (r.tissue < 0) return 0.0;
+  const detail::TissueRuntime& t = impl_->tissues[static_cast<std::size_t>(r.tissue)];
+  double m = 0.0;
+  for (std::int32_t s : r.springs) m = std::max(m, t.spring_strain[static_cast<std::size_t>(s)]);
+  return m;
+}
+double World::region_exposed_fraction(RegionId id) const {
+  const std::int32_t i = impl_->index(id);
+  if (i < 0) return 0.0;
+  const detail::RegionRuntime& r = impl_->regions[static_cast<std::size_t>(i)];
+  if (r.tissue < 0 || r.nodes.empty()) return 0.0;
+  const Vec3 v = impl_->view_direction;  // from the camera into the scene
+  const double r2 = r.def.cover_radius * r.def.cover_radius;
+  const TissueState& own = impl_->tissues[static_cast<std::size_t>(r.tissue)].state;
+  std::size_t exposed = 0;
+  for (std::int32_t n : r.nodes) {
+    const Vec3& x = own.pos[static_cast<std::size_t>(n)];
+    bool covered = false;
+    for (std::size_t ti = 0; ti < impl_->tissues.size() && !covered; ++ti) {
+      if (static_cast<std::int32_t>(ti) == r.tissue) continue;
+      for (const Vec3& y : impl_->tissues[ti].state.pos) {
+        const Vec3 d = y - x;
+        const double along = dot(d, v);  // < 0: y is nearer the camera than x
+        if (along >= 0.0) continue;
+        if (norm2(d - along * v) <= r2) {
+          covered = true;
+          break;
+        }
+      }
+    }
+    if (!covered) ++exposed;
+  }
+  return static_cast<double>(exposed) / static_cast<double>(r.nodes.size());
+}
+
+Vec3 World::camera_view_direction() const { return impl_->view_direction; }
+
+// ---- render ----
+
+void World::fill_render_snapshot(RenderSnapshot& out) const {
+  const Impl& w = *impl_;
+  out.time = w.time;
+  out.step = w.step_count;
+  out.tissues.resize(w.tissues.size());
+  for (std::size_t i = 0; i < w.tissues.size(); ++i) {
+    const detail::TissueRuntime& t = w.tissues[i];
+    TissueSnapshot& s = out.tissues[i];
+    if (s.name != t.model.name) s.name = t.model.name;
+    s.pos.assign(t.state.pos.begin(), t.state.pos.end());
+    if (s.triangles.size() != t.model.surface_triangles.size())
+      s.triangles.assign(t.model.surface_triangles.begin(), t.model.surface_triangles.end());
+    s.node_strain.assign(t.node_strain.begin(), t.node_strain.end());
+  }
+  out.instruments.resize(w.instruments.size());
+  for (std::size_t i = 0; i < w.instruments.size(); ++i) {
+    const detail::InstrumentRuntime& inst = w.instruments[i];
+    InstrumentSnapshot& s = out.instruments[i];
+    if (s.name != inst.def.name) s.name = inst.def.name;
+    s.kind = static_cast<std::uint8_t>(inst.def.kind);
+    s.port = inst.pose.port;
+    s.handle = inst.pose.handle;
+    s.hinge = inst.pose.hinge;
+    s.tip = inst.pose.tip;
+    s.jaw_tip[0] = inst.pose.jaw_tip[0];
+    s.jaw_tip[1] = inst.pose.jaw_tip[1];
+    s.shaft_radius = inst.def.shaft_radius;
+    s.jaw_radius = inst.def.jaw_radius;
+    s.jaw_closed = inst.pose.jaw_closed;
+    s.grasped_count = static_cast<std::int32_t>(inst.grasps.size());
+    s.contact_count = inst.contact_count;
+    s.force = inst.force;
+  }
+  out.regions.resize(w.regions.size());
+  for (std::size_t i = 0; i < w.regions.size(); ++i) {
+    RegionSnapshot& s = out.regions[i];
+    if (s.name != w.regions[i].def.name) s.name = w.regions[i].def.name;
+    s.tissue = w.regions[i].tissue;
+    if (s.nodes.size() != w.regions[i].nodes.size()) s.nodes = w.regions[i].nodes;
+  }
+  out.camera.present = w.def.camera.present;
+  out.camera.position = w.def.camera.port;
+  out.camera.view_direction = w.view_direction;
+  out.camera.up = w.view_up;
+  out.camera.fov = w.def.camera.fov;
+}
+
+const WorldDef& World::def() const { return impl_->def; }
+
+}  // namespace trocar

@@ -1,0 +1,201 @@
+// Private runtime structures of World (engine/src only; Bullet types stay out of public headers).
+#pragma once
+
+#include <BulletCollision/BroadphaseCollision/btDbvt.h>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "trocar/step.h"
+#include "trocar/world.h"
+
+namespace trocar::detail {
+
+// ---- instrument kinematics (instrument.cpp) ----
+
+/// Pose of an instrument for a handle offset and roll; `jaw_closed` selects the jaw geometry.
+InstrumentPose compute_instrument_pose(const InstrumentDef& def, const Vec3& handle_offset,
+                                       double roll, bool jaw_closed);
+
+/// A capsule: segment p0-p1 with radius r, plus the velocities of its ends (m/s) for contact damping.
+struct Capsule {
+  Vec3 p0, p1;
+  Vec3 v0, v1;
+  double radius = 0.0;
+};
+
+/// The instrument's collision capsules at `pose` (shaft, then one or two jaws). Returns the count
+/// written into out[0..3).
+int instrument_capsules(const InstrumentDef& def, const InstrumentPose& pose,
+                        const InstrumentPose& prev_pose, double dt, Capsule out[3]);
+
+/// Closest point on segment [a, b] to p; `t` receives the segment parameter in [0, 1].
+Vec3 closest_on_segment(const Vec3& a, const Vec3& b, const Vec3& p, double* t);
+
+// ---- collision (contact.cpp) ----
+
+/// One tissue's contact samples in a Bullet dynamic AABB tree (btDbvt), one leaf per sample sphere.
+/// Samples are the surface nodes and the centroids of the surface triangles (so a thin tool cannot
+/// slip between nodes of a coarse mesh). Leaves are refitted every sub-step (btDbvt::update with a
+/// margin only re-inserts a leaf that left its fattened box), never rebuilt.
+class NodeTree {
+ public:
+  NodeTree() = default;
+  NodeTree(const NodeTree&) = delete;
+  NodeTree& operator=(const NodeTree&) = delete;
+  ~NodeTree();
+  void build(const std::vector<Vec3>& sample_pos, double radius);
+  void refit(const std::vector<Vec3>& sample_pos);
+  /// Calls out.push_back(sample) for every sample whose sphere box overlaps [lo, hi]. No allocation
+  /// once `out` and the internal stack have grown.
+  void query(const Vec3& lo, const Vec3& hi, std::vector<std::int32_t>& out);
+
+ private:
+  btDbvt tree_;
+  std::vector<btDbvtNode*> leaves_;   // one per sample
+  btAlignedObjectArray<const btDbvtNode*> stack_;
+  double radius_ = 0.0;
+  double fatten_ = 0.0;
+};
+
+// ---- runtime records ----
+
+struct ContactRecord {
+  std::int32_t instrument = 0;
+  std::int32_t tissue = 0;
+  std::int32_t node = 0;
+  Vec3 normal;           // unit, from the tool towards the sample
+  double depth = 0.0;    // m, > 0, overlap of the sample sphere with the tool capsule
+  Attachment spring;     // the penalty spring applied to the node (stiffness = k * weight)
+  bool primary = true;   // first record of its sample (counts the contact once)
+};
+
+struct GraspRecord {
+  std::int32_t tissue = 0;
+  std::int32_t node = 0;
+  double a = 0, y = 0, z = 0;  // m, node offset from the hinge in the jaw frame (axis, open dir, normal)
+};
+
+struct TissueRuntime {
+  TissueModel model;
+  TissueState state;
+  StepWorkspace workspace;
+  StepSettings settings;
+  double gravity_scale = 1.0;
+  bool collide = true;
+  double contact_stiffness = 0, contact_damping = 0, contact_margin = 0;
+  double node_radius = 0.0;                 // m, contact sphere radius of a sample (node or centroid)
+  double tear_strain = 0.0;
+  std::vector<std::int32_t> surface_nodes;  // nodes that collide
+  std::vector<Vec3> sample_pos;             // surface nodes, then triangle centroids (m)
+  std::vector<Vec3> sample_normal;          // unit surface normal at each sample (outward if closed)
+  std::vector<std::int32_t> node_sample;    // (nnode) sample index of a surface node, or -1
+  bool closed_surface = false;              // a volume (interior nodes or tets): push inwards only
+  std::unique_ptr<NodeTree> tree = std::make_unique<NodeTree>();  // heap: btDbvt is not movable
+  std::vector<Attachment> attachments;      // rebuilt every sub-step (capacity kept)
+  std::vector<std::uint8_t> held;           // (nnode) number of jaws holding the node
+  std::vector<double> spring_strain;        // (nspring) after the last step
+  std::vector<std::uint8_t> spring_over;    // (nspring) strain above tear_strain
+  std::vector<float> node_strain;           // (nnode) max |strain| of incident springs
+  double max_strain = 0.0;
+};
+
+struct GraspSpring {
+  std::int32_t instrument = 0;
+  std::int32_t tissue = 0;
+  Attachment spring;
+};
+
+struct InterAttachment {
+  std::int32_t tissue_a = 0, tissue_b = 0;
+  std::int32_t node_a = 0, node_b = 0;
+  Vec3 rest_offset;      // m, rest_pos(a) - rest_pos(b), kept in world axes
+  double stiffness = 0, damping = 0;
+};
+
+struct InstrumentRuntime {
+  InstrumentDef def;
+  InstrumentInput input;        // latest set by the host
+  InstrumentInput applied;      // the input the current pose was computed from
+  InstrumentPose pose;
+  std::vector<GraspRecord> grasps;
+  std::vector<GraspedNode> grasped_public;
+  std::vector<std::int32_t> contact_per_tissue;       // (ntissue) after the last sub-step
+  std::vector<std::int32_t> prev_contact_per_tissue;  // (ntissue) at the end of the previous step
+  Vec3 force;                   // N, on the instrument
+  LocalForceModel force_model;
+  int contact_count = 0;
+  bool over_threshold = false;
+  EventCounts counts;
+};
+
+struct RegionRuntime {
+  RegionDef def;
+  std::int32_t tissue = -1;
+  std::vector<std::int32_t> nodes;
+  std::vector<std::int32_t> springs;  // springs with both ends in `nodes`
+};
+
+}  // namespace trocar::detail
+
+namespace trocar {
+
+struct World::Impl {
+  std::uint32_t serial = 0;
+  WorldDef def;
+  std::vector<detail::TissueRuntime> tissues;
+  std::vector<detail::InterAttachment> inter;
+  std::vector<detail::InstrumentRuntime> instruments;
+  std::vector<detail::RegionRuntime> regions;
+  Vec3 view_direction{0.0, 0.0, -1.0};
+  Vec3 view_up{1.0, 0.0, 0.0};
+  double time = 0.0;
+  std::uint64_t step_count = 0;
+
+  // scratch (capacity kept between steps)
+  std::vector<detail::ContactRecord> contacts;
+  std::vector<detail::GraspSpring> grasp_springs;
+  std::vector<std::int32_t> candidates;
+  std::vector<Vec3> start_pos_scratch;
+  std::vector<InstrumentPose> prev_poses;
+  std::vector<InstrumentPose> sub_poses;
+
+  // events of the current step
+  std::vector<ContactBeginEvent> ev_contact_begin;
+  std::vector<ContactEndEvent> ev_contact_end;
+  std::vector<GraspEvent> ev_grasp;
+  std::vector<ReleaseEvent> ev_release;
+  std::vector<GraspMissedEvent> ev_grasp_missed;
+  std::vector<StrainOverLimitEvent> ev_strain;
+  std::vector<ForceOverThresholdEvent> ev_force;
+  EventCounts counts;
+
+  TissueId tissue_id(std::int32_t i) const { return {static_cast<std::uint32_t>(i) + 1u, serial}; }
+  InstrumentId instrument_id(std::int32_t i) const {
+    return {static_cast<std::uint32_t>(i) + 1u, serial};
+  }
+  /// Index of a valid id, or -1.
+  std::int32_t index(TissueId id) const {
+    return (id.world == serial && id.index1 >= 1 && id.index1 <= tissues.size())
+               ? static_cast<std::int32_t>(id.index1 - 1) : -1;
+  }
+  std::int32_t index(InstrumentId id) const {
+    return (id.world == serial && id.index1 >= 1 && id.index1 <= instruments.size())
+               ? static_cast<std::int32_t>(id.index1 - 1) : -1;
+  }
+  std::int32_t index(RegionId id) const {
+    return (id.world == serial && id.index1 >= 1 && id.index1 <= regions.size())
+               ? static_cast<std::int32_t>(id.index1 - 1) : -1;
+  }
+
+  // stages of step() (world_step.cpp, contact.cpp, grasp.cpp)
+  void update_grasps_at_step_start();
+  void build_substep_attachments(double h);
+  void detect_contacts(double h);
+  void accumulate_instrument_forces();
+  void update_strain_and_events();
+};
+
+}  // namespace trocar

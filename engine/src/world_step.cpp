@@ -1,0 +1,194 @@
+// World::step(): collision sub-steps, attachments, tissue steps, events and the haptic force model.
+#include <algorithm>
+#include <cmath>
+
+#include "world_impl.h"
+
+namespace trocar {
+
+namespace {
+
+double max_travel(const InstrumentPose& a, const InstrumentPose& b) {
+  double m = 0.0;
+  m = std::max(m, norm(a.hinge - b.hinge));
+  m = std::max(m, norm(a.tip - b.tip));
+  m = std::max(m, norm(a.jaw_tip[0] - b.jaw_tip[0]));
+  m = std::max(m, norm(a.jaw_tip[1] - b.jaw_tip[1]));
+  return m;
+}
+
+}  // namespace
+
+void World::Impl::build_substep_attachments(double h) {
+  for (detail::TissueRuntime& t : tissues) t.attachments.clear();
+  grasp_springs.clear();
+  // inter-tissue pairs: each side is anchored at the other node's start-of-sub-step position plus
+  // the rest offset, so both tissues see equal and opposite forces whatever order they step in
+  for (const detail::InterAttachment& p : inter) {
+    detail::TissueRuntime& ta = tissues[static_cast<std::size_t>(p.tissue_a)];
+    detail::TissueRuntime& tb = tissues[static_cast<std::size_t>(p.tissue_b)];
+    const Vec3& xa = ta.state.pos[static_cast<std::size_t>(p.node_a)];
+    const Vec3& xb = tb.state.pos[static_cast<std::size_t>(p.node_b)];
+    const Vec3& va = ta.state.vel[static_cast<std::size_t>(p.node_a)];
+    const Vec3& vb = tb.state.vel[static_cast<std::size_t>(p.node_b)];
+    ta.attachments.push_back({p.node_a, xb + p.rest_offset, vb, p.stiffness, p.damping});
+    tb.attachments.push_back({p.node_b, xa - p.rest_offset, va, p.stiffness, p.damping});
+  }
+  // grasped nodes follow points fixed in the jaw frame
+  const double inv = h > 0.0 ? 1.0 / h : 0.0;
+  for (std::size_t ii = 0; ii < instruments.size(); ++ii) {
+    const detail::InstrumentRuntime& inst = instruments[ii];
+    if (inst.grasps.empty()) continue;
+    const InstrumentPose& p = inst.pose;
+    const InstrumentPose& q = prev_poses[ii];
+    const Vec3 u = cross(p.jaw_plane_normal, p.axis);
+    const Vec3 uq = cross(q.jaw_plane_normal, q.axis);
+    for (const detail::GraspRecord& g : inst.grasps) {
+      const Vec3 anchor = p.hinge + g.a * p.axis + g.y * u + g.z * p.jaw_plane_normal;
+      const Vec3 before = q.hinge + g.a * q.axis + g.y * uq + g.z * q.jaw_plane_normal;
+      const Attachment a{g.node, anchor, (anchor - before) * inv, inst.def.grasp_stiffness,
+                         inst.def.grasp_damping};
+      tissues[static_cast<std::size_t>(g.tissue)].attachments.push_back(a);
+      grasp_springs.push_back({static_cast<std::int32_t>(ii), g.tissue, a});
+    }
+  }
+}
+
+void World::Impl::update_strain_and_events() {
+  // contact begin/end per (instrument, tissue), in instrument then tissue order
+  for (std::size_t ii = 0; ii < instruments.size(); ++ii) {
+    detail::InstrumentRuntime& inst = instruments[ii];
+    const InstrumentId iid = instrument_id(static_cast<std::int32_t>(ii));
+    for (std::size_t ti = 0; ti < tissues.size(); ++ti) {
+      const std::int32_t now = inst.contact_per_tissue[ti];
+      const std::int32_t before = inst.prev_contact_per_tissue[ti];
+      const TissueId tid = tissue_id(static_cast<std::int32_t>(ti));
+      if (now > 0 && before == 0) {
+        ev_contact_begin.push_back({iid, tid, now, time});
+        ++inst.counts.contact_begin;
+        ++counts.contact_begin;
+      } else if (now == 0 && before > 0) {
+        ev_contact_end.push_back({iid, tid, time});
+        ++inst.counts.contact_end;
+        ++counts.contact_end;
+      }
+      inst.prev_contact_per_tissue[ti] = now;
+    }
+    // force threshold (rising edge)
+    const double f = norm(inst.force);
+    if (inst.def.force_threshold > 0.0) {
+      const bool over = f > inst.def.force_threshold;
+      if (over && !inst.over_threshold) {
+        ev_force.push_back({iid, f, inst.def.force_threshold, time});
+        ++inst.counts.force_over_threshold;
+        ++counts.force_over_threshold;
+      }
+      inst.over_threshold = over;
+    }
+    // haptic model around the current tip
+    inst.force_model.f0 = inst.force;
+    inst.force_model.x0 = inst.pose.tip;
+    inst.force_model.time = time;
+    inst.force_model.step = step_count;
+  }
+  // spring strain, per-node colouring, over-limit events (rising edge)
+  for (std::size_t ti = 0; ti < tissues.size(); ++ti) {
+    detail::TissueRuntime& t = tissues[ti];
+    const TissueModel& m = t.model;
+    std::fill(t.node_strain.begin(), t.node_strain.end(), 0.0f);
+    double max_s = 0.0;
+    for (std::size_t s = 0; s < m.spring_nodes.size(); ++s) {
+      const SpringEnds e = m.spring_nodes[s];
+      const double l = norm(t.state.pos[static_cast<std::size_t>(e.b)] - t.state.pos[static_cast<std::size_t>(e.a)]);
+      const double L = m.spring_rest_length[s];
+      const double strain = L > 0.0 ? (l - L) / L : 0.0;
+      t.spring_strain[s] = strain;
+      max_s = std::max(max_s, strain);
+      const float as = static_cast<float>(std::abs(strain));
+      float& na = t.node_strain[static_cast<std::size_t>(e.a)];
+      float& nb = t.node_strain[static_cast<std::size_t>(e.b)];
+      na = std::max(na, as);
+      nb = std::max(nb, as);
+      if (t.tear_strain > 0.0) {
+        const bool over = strain > t.tear_strain;
+        if (over && t.spring_over[s] == 0) {
+          ev_strain.push_back({tissue_id(static_cast<std::int32_t>(ti)), static_cast<std::int32_t>(s),
+                               strain, time});
+          ++counts.strain_over_limit;
+        }
+        t.spring_over[s] = over ? 1 : 0;
+      }
+    }
+    t.max_strain = max_s;
+  }
+}
+
+WorldStepReport World::step(double dt) {
+  Impl& w = *impl_;
+  WorldStepReport report;
+  w.ev_contact_begin.clear();
+  w.ev_contact_end.clear();
+  w.ev_grasp.clear();
+  w.ev_release.clear();
+  w.ev_grasp_missed.clear();
+  w.ev_strain.clear();
+  w.ev_force.clear();
+  if (!(dt > 0.0) || !std::isfinite(dt)) {
+    report.flags |= kStepBadInput;
+    return report;
+  }
+
+  // jaw transitions act on the pose at the start of the step
+  w.update_grasps_at_step_start();
+
+  // split the step so no instrument point travels more than max_tool_travel per sub-step
+  double travel = 0.0;
+  for (detail::InstrumentRuntime& inst : w.instruments) {
+    const InstrumentPose target = detail::compute_instrument_pose(
+        inst.def, inst.input.handle_offset, inst.input.roll, inst.input.jaw_closed);
+    travel = std::max(travel, max_travel(target, inst.pose));
+  }
+  int n = 1;
+  if (w.def.max_tool_travel > 0.0) {
+    n = static_cast<int>(std::ceil(travel / w.def.max_tool_travel));
+    n = std::clamp(n, 1, std::max(1, w.def.max_collision_substeps));
+  }
+  const double h = dt / n;
+  report.substeps = n;
+
+  for (int s = 1; s <= n; ++s) {
+    const double f = static_cast<double>(s) / n;
+    for (std::size_t ii = 0; ii < w.instruments.size(); ++ii) {
+      detail::InstrumentRuntime& inst = w.instruments[ii];
+      const Vec3 offset = (1.0 - f) * inst.applied.handle_offset + f * inst.input.handle_offset;
+      const double roll = (1.0 - f) * inst.applied.roll + f * inst.input.roll;
+      w.prev_poses[ii] = inst.pose;
+      inst.pose = detail::compute_instrument_pose(inst.def, offset, roll, inst.input.jaw_closed);
+    }
+    w.build_substep_attachments(h);
+    w.detect_contacts(h);
+    for (std::size_t ti = 0; ti < w.tissues.size(); ++ti) {
+      detail::TissueRuntime& t = w.tissues[ti];
+      StepSettings settings = t.settings;
+      settings.dt = h;
+      StepInputs inputs;
+      inputs.gravity = w.def.gravity * t.gravity_scale;
+      inputs.attachments = std::span<const Attachment>(t.attachments.data(), t.attachments.size());
+      const StepReport r = trocar::step(t.model, t.state, inputs, settings, t.workspace);
+      if (r.flags != kStepOk && report.flags == kStepOk) report.first_bad_tissue = w.tissue_id(static_cast<std::int32_t>(ti));
+      report.flags |= r.flags;
+    }
+    w.accumulate_instrument_forces();
+  }
+  for (detail::InstrumentRuntime& inst : w.instruments) inst.applied = inst.input;
+
+  w.time += dt;
+  ++w.step_count;
+  w.update_strain_and_events();
+
+  report.contact_count = static_cast<int>(w.contacts.size());
+  for (const detail::ContactRecord& c : w.contacts) report.max_penetration = std::max(report.max_penetration, c.depth);
+  return report;
+}
+
+}  // namespace trocar

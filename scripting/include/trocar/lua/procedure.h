@@ -1,0 +1,110 @@
+// ProcedureRunner: runs a scenario's steps, conditions and handlers against a World.
+//
+// The host owns the loop: after every World::step() it calls after_step(), which (on the script
+// thread, never inside the solver and never on the haptic thread) hands the step's events to the
+// on_* handlers as arrays, then checks the current step's failure conditions, done condition, hold
+// time, hints and time limit. Every call into Lua has its own instruction budget; a script error
+// stops the procedure and comes back as an Error naming file:line, the step and the time.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "trocar/lua/scenario.h"
+#include "trocar/result.h"
+#include "trocar/world.h"
+
+namespace trocar::lua {
+
+/// An event for the session record: type plus a JSON object payload.
+struct RunEvent {
+  double t = 0.0;  // s, world time
+  std::string type;
+  std::string payload_json = "{}";
+};
+
+struct StepOutcome {
+  std::string name;
+  double t_start = 0.0, t_end = 0.0;  // s
+  bool completed = false;
+  bool skipped = false;       // optional step that timed out
+  int attempts = 1;
+  std::string failure;        // why it failed ("" if completed or skipped)
+};
+
+class ProcedureRunner {
+ public:
+  using Printer = std::function<void(const std::string& line)>;
+  /// `scenario` and `world` must outlive the runner. Lines for the trainee go to `print`.
+  ProcedureRunner(Scenario& scenario, World& world, Printer print);
+  ~ProcedureRunner();
+  ProcedureRunner(const ProcedureRunner&) = delete;
+  ProcedureRunner& operator=(const ProcedureRunner&) = delete;
+
+  /// Starts the first step.
+  Result<void> start();
+  /// Dispatches this step's events and advances the procedure. Errors are script errors; after one
+  /// the runner is finished.
+  Result<void> after_step();
+  /// Ends the procedure early (time out, device ended): open steps are recorded as not completed
+  /// with `reason`; runs on_finish handlers.
+  Result<void> finish(const std::string& reason);
+
+  bool finished() const { return finished_; }
+  bool critical_failure() const { return critical_; }
+  /// A required step failed or did not complete.
+  bool step_failed() const { return required_failed_; }
+  const std::vector<StepOutcome>& outcomes() const { return outcomes_; }
+  /// Human-readable reasons the procedure failed (empty when every required step completed).
+  const std::vector<std::string>& failure_reasons() const { return reasons_; }
+  int current_step() const { return current_; }  // index, or -1 before start / after the end
+  std::string current_step_name() const;
+  double step_start_time() const { return step_t0_; }
+
+  /// Events produced since the last call (world events, step events, emits), in time order.
+  std::vector<RunEvent> take_events();
+  /// Count of events of a type so far (world and scenario events).
+  std::uint64_t event_count(const std::string& type) const;
+  /// Evaluates the scoring rules' `value` functions: (metric name, value) pairs.
+  Result<std::vector<std::pair<std::string, double>>> scenario_metrics();
+
+  // used by the Lua binding (sim.*)
+  World& world() { return world_; }
+  Scenario& scenario() { return scenario_; }
+  void emit(const std::string& type, const std::string& payload_json);
+  void show_hint(const std::string& text);
+  void request_failure(const std::string& message, bool critical);
+
+ private:
+  Result<void> begin_step(int index);
+  Result<void> end_step(bool completed, bool skipped, const std::string& failure, bool critical);
+  Result<void> call_ref(const LuaRef& ref, int nargs, int nresults, const char* what);
+  Result<bool> condition(const LuaRef& ref, const char* what);
+  Result<void> dispatch(HandlerKind kind, int count, void* views);
+  Result<void> dispatch_world_events();
+  Result<void> handle_pending_failure();
+  std::string context(const char* what) const;
+  void print(const std::string& line);
+
+  Scenario& scenario_;
+  World& world_;
+  Printer print_;
+  int current_ = -1;
+  bool finished_ = false, critical_ = false, required_failed_ = false;
+  double step_t0_ = 0.0;
+  double hold_since_ = -1.0;
+  double next_check_ = 0.0;
+  int attempts_ = 1;
+  std::size_t hints_shown_ = 0;
+  std::vector<StepOutcome> outcomes_;
+  std::vector<std::string> reasons_;
+  std::vector<RunEvent> events_;
+  std::map<std::string, std::uint64_t> counts_;
+  bool pending_failure_ = false, pending_critical_ = false;
+  std::string pending_message_;
+};
+
+}  // namespace trocar::lua

@@ -1,0 +1,246 @@
+// The declaration schema table (see schema.h). Keep docs/authoring.md in step: a test compares them.
+#include "trocar/lua/schema.h"
+
+#include <algorithm>
+
+namespace trocar::lua {
+
+namespace {
+
+std::vector<DeclSpec> make_specs() {
+  return {
+      {"scenario", false,
+       {{"name", "string", true, "identifier stored with every session"},
+        {"title", "string", false, "one-line title shown to the trainee"},
+        {"version", "string", false, "scenario version stored with sessions (default \"1\")"},
+        {"description", "string", false, "longer text for reports"},
+        {"dt", "number", false, "s, physics step (default 0.001)"},
+        {"duration", "number", false, "s, the session ends after this simulated time (default 600)"},
+        {"gravity", "vec3", false, "m/s^2 (default {0, 0, -9.81})"},
+        {"max_tool_travel", "number", false, "m, instrument motion per collision sub-step"},
+        {"check_interval", "number", false, "s between condition checks (default: every step)"}}},
+      {"tissue", true,
+       {{"material", "string|table", true, "material library name, or a table (see material)"},
+        {"model", "string", false, "parameterization scheme (default \"naive\")"},
+        {"mesh", "string", false, "mesh file relative to the data folder (.msh, .obj, .stl, ...)"},
+        {"scale", "number", false, "mesh file units to m (default 1)"},
+        {"chain", "table", false, "1D chain builder"},
+        {"grid", "table", false, "2D rectangular grid builder"},
+        {"equilateral", "table", false, "2D equilateral triangle builder"},
+        {"cubic", "table", false, "3D cubic lattice builder"},
+        {"bcc", "table", false, "3D body-centred cubic lattice builder"},
+        {"origin", "vec3", false, "m, translation applied to the built mesh"},
+        {"fixed", "string|table", false, "region name(s) or a box {min=, max=} of pinned nodes"},
+        {"integrator", "string", false, "time integrator (default \"symplectic-euler\")"},
+        {"substeps", "integer", false, "integrator sub-steps per collision sub-step (default 1)"},
+        {"gravity_scale", "number", false, "multiplies the scene gravity (default 1)"},
+        {"collide", "boolean", false, "instruments collide with this tissue (default true)"},
+        {"contact_stiffness", "number", false, "N/m per contacting node"},
+        {"contact_damping", "number", false, "N*s/m per contacting node"},
+        {"contact_margin", "number", false, "m, extra tool radius for contact"},
+        {"tear_strain", "number", false, "strain over which a spring reports damage (default: material)"},
+        {"stiffness", "number", false, "dimensionless multiplier on every spring constant (default 1)"}}},
+      {"tissue.chain", false,
+       {{"nodes", "integer", true, "node count (>= 2)"},
+        {"length", "number", true, "m"},
+        {"flexion", "boolean", false, "second-neighbour springs (default true)"}}},
+      {"tissue.grid", false,
+       {{"nx", "integer", true, "nodes along x (>= 2)"},
+        {"ny", "integer", true, "nodes along y (>= 2)"},
+        {"dx", "number", true, "m, spacing along x"},
+        {"dy", "number", true, "m, spacing along y"},
+        {"shear", "boolean", false, "cell diagonal springs (default true)"},
+        {"flexion", "boolean", false, "second-neighbour springs (default false)"}}},
+      {"tissue.equilateral", false,
+       {{"cols", "integer", true, "nodes per row (>= 2)"},
+        {"rows", "integer", true, "rows (>= 2)"},
+        {"spacing", "number", true, "m, triangle side"},
+        {"flexion", "boolean", false, "second-neighbour springs (default false)"}}},
+      {"tissue.cubic", false,
+       {{"nx", "integer", true, "nodes along x (>= 2)"},
+        {"ny", "integer", true, "nodes along y (>= 2)"},
+        {"nz", "integer", true, "nodes along z (>= 2)"},
+        {"spacing", "number", true, "m"},
+        {"face_diagonals", "boolean", false, "default true"},
+        {"body_diagonals", "boolean", false, "default true"}}},
+      {"tissue.bcc", false,
+       {{"nx", "integer", true, "corner nodes along x (>= 2)"},
+        {"ny", "integer", true, "corner nodes along y (>= 2)"},
+        {"nz", "integer", true, "corner nodes along z (>= 2)"},
+        {"spacing", "number", true, "m"}}},
+      {"material", false,
+       {{"base", "string", false, "library material this one starts from"},
+        {"E", "number", false, "Pa, Young's modulus (> 0)"},
+        {"nu", "number", false, "Poisson's ratio (-1 < nu < 0.5)"},
+        {"density", "number", false, "kg/m^3 (> 0)"},
+        {"thickness", "number", false, "m, membranes and plates (>= 0)"},
+        {"damping", "number", false, "1/s, node damping per unit mass (>= 0)"},
+        {"tear_strain", "number", false, "engineering strain counted as damage (0 = never)"},
+        {"description", "string", false, "where the numbers come from"}}},
+      {"box", false,
+       {{"min", "vec3", true, "m, lower corner"}, {"max", "vec3", true, "m, upper corner"}}},
+      {"sphere", false,
+       {{"center", "vec3", true, "m"}, {"radius", "number", true, "m (> 0)"}}},
+      {"region", true,
+       {{"tissue", "string", false, "tissue whose nodes the region selects"},
+        {"box", "table", false, "axis-aligned box (see box)"},
+        {"sphere", "table", false, "sphere (see sphere)"},
+        {"nodes", "table", false, "explicit node numbers (1-based) of `tissue`"},
+        {"tip_tolerance", "number", false, "m, node regions: tip counts as inside within this"},
+        {"cover_radius", "number", false, "m, exposure: lateral radius of covering nodes"}}},
+      {"attachment", true,
+       {{"a", "string", true, "first tissue"},
+        {"b", "string", true, "second tissue"},
+        {"region", "string", true, "region of `a` whose nodes are attached"},
+        {"max_distance", "number", false, "m, pairing radius to the nearest node of `b` (default 0.005)"},
+        {"stiffness", "number", false, "N/m per node pair"},
+        {"damping", "number", false, "N*s/m per node pair"}}},
+      {"port", true, {{"position", "vec3", true, "m, fulcrum point in the body wall"}}},
+      {"instrument", true,
+       {{"kind", "string", false, "\"grasper\" (default), \"stapler\" or \"cautery\""},
+        {"port", "string", true, "port the instrument passes through"},
+        {"tip", "vec3", true, "m, initial tip position"},
+        {"shaft_length", "number", false, "m, handle to jaw hinge"},
+        {"shaft_radius", "number", false, "m"},
+        {"jaw_length", "number", false, "m"},
+        {"jaw_radius", "number", false, "m"},
+        {"jaw_opening", "number", false, "rad, full opening angle"},
+        {"motion_scale", "number", false, "device to handle motion scale"},
+        {"grasp_stiffness", "number", false, "N/m per grasped node"},
+        {"grasp_damping", "number", false, "N*s/m per grasped node"},
+        {"grasp_margin", "number", false, "m, how far outside the jaws a node still counts"},
+        {"force_threshold", "number", false, "N, force event threshold (0 = off)"}}},
+      {"camera", false,
+       {{"position", "vec3", true, "m, scope port / lens"},
+        {"direction", "vec3", false, "scope axis into the body"},
+        {"up", "vec3", false, "image up"},
+        {"scope_angle", "number", false, "rad (default 30 degrees)"},
+        {"fov", "number", false, "rad, vertical field of view"}}},
+      {"step", true,
+       {{"instruction", "string", true, "text shown when the step starts"},
+        {"done", "function", true, "returns true when the step is complete"},
+        {"hold", "number", false, "s the done condition must hold without interruption"},
+        {"time_limit", "number", false, "s (0 = none)"},
+        {"hints", "table", false, "list of strings or {after=, text=}"},
+        {"fail", "table", false, "list of failure conditions"},
+        {"optional", "boolean", false, "a time-out skips the step instead of failing it"},
+        {"repeatable", "boolean", false, "a non-critical failure restarts the step"},
+        {"max_attempts", "integer", false, "attempts of a repeatable step (default 3)"},
+        {"on_start", "function", false, "called when the step starts"},
+        {"on_complete", "function", false, "called when the step completes"}}},
+      {"step.hints[]", false,
+       {{"after", "number", true, "s into the step"}, {"text", "string", true, "hint text"}}},
+      {"step.fail[]", false,
+       {{"when", "function", true, "returns true when the step has failed"},
+        {"message", "string", true, "shown and recorded"},
+        {"critical", "boolean", false, "ends and fails the session (default false)"}}},
+      {"scoring", false,
+       {{"pass", "number", false, "total score needed to pass, 0-100 (default 70)"},
+        {"metrics", "table", true, "list of metric rules"},
+        {"critical", "table", false, "list of critical events"},
+        {"fls", "table", false, "FLS-style time score"},
+        {"settings", "table", false, "metric definition parameters"}}},
+      {"scoring.metrics[]", false,
+       {{"metric", "string", true, "built-in metric name, or a name of your own with `value`"},
+        {"instrument", "string", false, "instrument (default: session-wide)"},
+        {"label", "string", false, "name in the score table"},
+        {"unit", "string", false, "unit of a scenario metric"},
+        {"benchmark", "number", true, "expert value (scores 100)"},
+        {"tolerance", "number", true, "distance beyond the benchmark that scores 0 (> 0)"},
+        {"weight", "number", false, "relative weight (default 1)"},
+        {"better", "string", false, "\"lower\" (default) or \"higher\""},
+        {"value", "function", false, "computes a scenario metric at the end of the session"}}},
+      {"scoring.critical[]", false,
+       {{"event", "string", true, "event type that fails the session"},
+        {"description", "string", false, "reason printed in the report"}}},
+      {"scoring.fls", false,
+       {{"cutoff", "number", true, "s"},
+        {"normaliser", "number", false, "s (default: cutoff)"},
+        {"penalties", "table", false, "list of {event= or metric=, seconds=}"}}},
+      {"scoring.fls.penalties[]", false,
+       {{"event", "string", false, "event type"},
+        {"metric", "string", false, "metric name"},
+        {"seconds", "number", true, "s per event or per metric unit"}}},
+      {"scoring.settings", false,
+       {{"move_speed", "number", false, "m/s"},
+        {"move_merge_gap", "number", false, "s"},
+        {"move_min_duration", "number", false, "s"},
+        {"idle_speed", "number", false, "m/s"},
+        {"idle_min_duration", "number", false, "s"},
+        {"force_threshold", "number", false, "N, safe force"},
+        {"nonzero_force", "number", false, "N"},
+        {"smoothness_bin", "number", false, "s"},
+        {"reference_path_length", "number", false, "m, expert path for economy of motion"}}},
+      {"trajectory", true,
+       {{"instrument", "string", true, "instrument it drives"},
+        {"keys", "table", false, "list of keyframes"},
+        {"csv", "string", false, "keyframe CSV file relative to the scenario"},
+        {"description", "string", false, "what this trainee does"}}},
+      {"trajectory.keys[]", false,
+       {{"t", "number", true, "s"},
+        {"tip", "vec3", true, "m, tip position"},
+        {"jaw", "string", false, "\"open\" (default) or \"closed\""}}},
+  };
+}
+
+}  // namespace
+
+const std::vector<DeclSpec>& declaration_specs() {
+  static const std::vector<DeclSpec> specs = make_specs();
+  return specs;
+}
+
+const DeclSpec* find_spec(const std::string& kind) {
+  for (const DeclSpec& s : declaration_specs())
+    if (kind == s.kind) return &s;
+  return nullptr;
+}
+
+std::vector<std::string> declaration_functions() {
+  return {"scenario", "tissue",  "region",  "attachment", "port",      "instrument",
+          "camera",   "effects", "step",    "scoring",    "trajectory"};
+}
+
+std::vector<std::string> handler_functions() {
+  return {"on_contact",       "on_contact_end", "on_grasp",      "on_release",
+          "on_grasp_missed",  "on_strain",      "on_force",      "on_step_start",
+          "on_step_complete", "on_step_failed", "on_tick",       "on_finish"};
+}
+
+std::vector<std::string> sim_functions() {
+  return {"time",      "step_time", "tip",       "tip_in",   "tip_distance", "jaw_closed",
+          "grasped",   "grasped_in", "force",    "strain",   "exposed",      "in_contact",
+          "region_center", "distance", "count",  "emit",     "hint",         "fail",
+          "current_step"};
+}
+
+int edit_distance(const std::string& a, const std::string& b) {
+  std::vector<int> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = static_cast<int>(j);
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = static_cast<int>(i);
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const int sub = prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
+    }
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+std::string suggest(const std::string& word, const std::vector<std::string>& candidates) {
+  // allow about one edit per three letters, at least one
+  const int limit = std::max(1, static_cast<int>(word.size()) / 3);
+  std::string best;
+  int best_d = limit + 1;
+  for (const std::string& c : candidates) {
+    const int d = edit_distance(word, c);
+    if (d < best_d) {
+      best_d = d;
+      best = c;
+    }
+  }
+  return best;
+}
+
+}  // namespace trocar::lua

@@ -1,0 +1,361 @@
+// sim.* functions. They read World queries between physics steps; outside a running procedure
+// (e.g. at load time) they fail with a clear message. As everywhere at the Lua boundary, no C++
+// object with a destructor is alive when a Lua error is raised.
+#include "sim_binding.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "scenario_internal.h"
+#include "trocar/lua/procedure.h"
+#include "trocar/lua/schema.h"
+
+namespace trocar::lua::detail {
+
+void set_runner(lua_State* L, ProcedureRunner* runner) {
+  if (runner)
+    lua_pushlightuserdata(L, runner);
+  else
+    lua_pushnil(L);
+  lua_setfield(L, LUA_REGISTRYINDEX, kRunnerKey);
+}
+
+namespace {
+
+ProcedureRunner* runner_or_error(lua_State* L, const char* fn) {
+  lua_getfield(L, LUA_REGISTRYINDEX, kRunnerKey);
+  auto* r = static_cast<ProcedureRunner*>(lua_touserdata(L, -1));
+  lua_pop(L, 1);
+  if (!r) luaL_error(L, "sim.%s is only available while the procedure runs (in conditions and handlers)", fn);
+  return r;
+}
+
+// unknown-name error with a suggestion from the world's names of that kind
+int unknown(lua_State* L, const char* kind, const char* name, const World& w) {
+  char msg[256];
+  {
+    std::vector<std::string> names;
+    if (std::strcmp(kind, "instrument") == 0)
+      for (int i = 0; i < w.instrument_count(); ++i) names.push_back(w.name(w.instrument_at(i)));
+    else if (std::strcmp(kind, "region") == 0)
+      for (int i = 0; i < w.region_count(); ++i) names.push_back(w.name(w.region_at(i)));
+    else
+      for (int i = 0; i < w.tissue_count(); ++i) names.push_back(w.name(w.tissue_at(i)));
+    const std::string s = suggest(name, names);
+    if (s.empty())
+      std::snprintf(msg, sizeof msg, "unknown %s '%s'", kind, name);
+    else
+      std::snprintf(msg, sizeof msg, "unknown %s '%s'; did you mean '%s'?", kind, name, s.c_str());
+  }
+  return luaL_error(L, "%s", msg);
+}
+
+InstrumentId instrument_arg(lua_State* L, int idx, World& w) {
+  const char* name = luaL_checkstring(L, idx);
+  const InstrumentId id = w.find_instrument(name);
+  if (!w.is_valid(id)) unknown(L, "instrument", name, w);
+  return id;
+}
+
+RegionId region_arg(lua_State* L, int idx, World& w) {
+  const char* name = luaL_checkstring(L, idx);
+  const RegionId id = w.find_region(name);
+  if (!w.is_valid(id)) unknown(L, "region", name, w);
+  return id;
+}
+
+#define RUNNER(fn)                                 \
+  ProcedureRunner* runner = runner_or_error(L, fn); \
+  World& w = runner->world()
+
+int sim_time(lua_State* L) {
+  RUNNER("time");
+  lua_pushnumber(L, w.time());
+  return 1;
+}
+
+int sim_step_time(lua_State* L) {
+  RUNNER("step_time");
+  lua_pushnumber(L, w.time() - runner->step_start_time());
+  return 1;
+}
+
+int sim_tip(lua_State* L) {
+  RUNNER("tip");
+  const Vec3 p = w.instrument_tip(instrument_arg(L, 1, w));
+  lua_pushnumber(L, p.x);
+  lua_pushnumber(L, p.y);
+  lua_pushnumber(L, p.z);
+  return 3;
+}
+
+int sim_tip_in(lua_State* L) {
+  RUNNER("tip_in");
+  const InstrumentId i = instrument_arg(L, 1, w);
+  lua_pushboolean(L, w.tip_in_region(i, region_arg(L, 2, w)));
+  return 1;
+}
+
+int sim_tip_distance(lua_State* L) {
+  RUNNER("tip_distance");
+  const InstrumentId i = instrument_arg(L, 1, w);
+  lua_pushnumber(L, w.tip_distance_to_region(i, region_arg(L, 2, w)));
+  return 1;
+}
+
+int sim_jaw_closed(lua_State* L) {
+  RUNNER("jaw_closed");
+  lua_pushboolean(L, w.instrument_pose(instrument_arg(L, 1, w)).jaw_closed);
+  return 1;
+}
+
+int sim_grasped(lua_State* L) {
+  RUNNER("grasped");
+  lua_pushinteger(L, w.grasped_count(instrument_arg(L, 1, w)));
+  return 1;
+}
+
+int sim_grasped_in(lua_State* L) {
+  RUNNER("grasped_in");
+  const InstrumentId i = instrument_arg(L, 1, w);
+  const RegionId r = region_arg(L, 2, w);
+  const TissueId t = w.region_tissue(r);
+  const auto nodes = w.region_nodes(r);
+  lua_Integer n = 0;
+  for (const GraspedNode& g : w.grasped_nodes(i)) {
+    if (!(g.tissue == t)) continue;
+    for (std::int32_t k : nodes)
+      if (k == g.node) {
+        ++n;
+        break;
+      }
+  }
+  lua_pushinteger(L, n);
+  return 1;
+}
+
+int sim_force(lua_State* L) {
+  RUNNER("force");
+  lua_pushnumber(L, norm(w.instrument_force(instrument_arg(L, 1, w))));
+  return 1;
+}
+
+int sim_strain(lua_State* L) {
+  RUNNER("strain");
+  const char* name = luaL_checkstring(L, 1);
+  const RegionId r = w.find_region(name);
+  if (w.is_valid(r)) {
+    lua_pushnumber(L, w.max_strain(r));
+    return 1;
+  }
+  const TissueId t = w.find_tissue(name);
+  if (!w.is_valid(t)) return unknown(L, "tissue", name, w);
+  lua_pushnumber(L, w.max_strain(t));
+  return 1;
+}
+
+int sim_exposed(lua_State* L) {
+  RUNNER("exposed");
+  lua_pushnumber(L, w.region_exposed_fraction(region_arg(L, 1, w)));
+  return 1;
+}
+
+int sim_in_contact(lua_State* L) {
+  RUNNER("in_contact");
+  const InstrumentId i = instrument_arg(L, 1, w);
+  const char* tname = luaL_checkstring(L, 2);
+  const TissueId t = w.find_tissue(tname);
+  if (!w.is_valid(t)) return unknown(L, "tissue", tname, w);
+  lua_pushboolean(L, w.in_contact(i, t));
+  return 1;
+}
+
+// centre of a region: mean current node position, or the box/sphere centre
+bool region_center(World& w, RegionId r, Vec3* out) {
+  const auto nodes = w.region_nodes(r);
+  const TissueId t = w.region_tissue(r);
+  if (!nodes.empty() && w.is_valid(t)) {
+    const TissueState& s = w.tissue_state(t);
+    Vec3 c;
+    for (std::int32_t n : nodes) c += s.pos[static_cast<std::size_t>(n)];
+    *out = c / static_cast<double>(nodes.size());
+    return true;
+  }
+  for (const RegionDef& d : w.def().regions)
+    if (d.name == w.name(r)) {
+      *out = d.shape == RegionShape::kSphere ? d.center : 0.5 * (d.box_min + d.box_max);
+      return true;
+    }
+  return false;
+}
+
+int sim_region_center(lua_State* L) {
+  RUNNER("region_center");
+  Vec3 c;
+  region_center(w, region_arg(L, 1, w), &c);
+  lua_pushnumber(L, c.x);
+  lua_pushnumber(L, c.y);
+  lua_pushnumber(L, c.z);
+  return 3;
+}
+
+// a named point: an instrument's tip or a region's centre
+Vec3 point_arg(lua_State* L, int idx, World& w) {
+  const char* name = luaL_checkstring(L, idx);
+  const InstrumentId i = w.find_instrument(name);
+  if (w.is_valid(i)) return w.instrument_tip(i);
+  const RegionId r = w.find_region(name);
+  Vec3 c;
+  if (w.is_valid(r) && region_center(w, r, &c)) return c;
+  luaL_error(L, "sim.distance: '%s' is neither an instrument nor a region", name);
+  return {};
+}
+
+int sim_distance(lua_State* L) {
+  RUNNER("distance");
+  const Vec3 a = point_arg(L, 1, w);
+  const Vec3 b = point_arg(L, 2, w);
+  lua_pushnumber(L, norm(a - b));
+  return 1;
+}
+
+int sim_count(lua_State* L) {
+  RUNNER("count");
+  const char* type = luaL_checkstring(L, 1);
+  if (!lua_isnoneornil(L, 2)) {
+    const EventCounts c = w.event_counts(instrument_arg(L, 2, w));
+    const struct { const char* n; std::uint64_t v; } per[] = {
+        {"contact_begin", c.contact_begin}, {"contact_end", c.contact_end}, {"grasp", c.grasp},
+        {"release", c.release}, {"grasp_missed", c.grasp_missed},
+        {"force_over_threshold", c.force_over_threshold}};
+    for (const auto& p : per)
+      if (std::strcmp(p.n, type) == 0) {
+        lua_pushinteger(L, static_cast<lua_Integer>(p.v));
+        return 1;
+      }
+    return luaL_error(L, "sim.count('%s', instrument): per-instrument counts exist for contact_begin, "
+                         "contact_end, grasp, release, grasp_missed, force_over_threshold", type);
+  }
+  lua_pushinteger(L, static_cast<lua_Integer>(runner->event_count(type)));
+  return 1;
+}
+
+// appends JSON-escaped text (quotes and backslashes escaped, control characters dropped)
+void append_escaped(std::string& json, const char* s, std::size_t len) {
+  for (std::size_t i = 0; i < len; ++i) {
+    if (s[i] == '"' || s[i] == '\\') json += '\\';
+    if (static_cast<unsigned char>(s[i]) >= 0x20) json += s[i];
+  }
+}
+
+int sim_emit(lua_State* L) {
+  ProcedureRunner* runner = runner_or_error(L, "emit");
+  const char* type = luaL_checkstring(L, 1);
+  if (std::strlen(type) == 0 || std::strlen(type) > 31)
+    return luaL_error(L, "sim.emit: event type must be 1 to 31 characters");
+  const bool has_payload = lua_type(L, 2) == LUA_TTABLE;
+  // pass 1: validate (may raise errors; nothing to clean up)
+  if (has_payload) {
+    lua_pushnil(L);
+    while (lua_next(L, 2) != 0) {
+      const int vt = lua_type(L, -1);
+      if (lua_type(L, -2) != LUA_TSTRING) return luaL_error(L, "sim.emit: payload keys must be strings");
+      if (vt != LUA_TNUMBER && vt != LUA_TBOOLEAN && vt != LUA_TSTRING)
+        return luaL_error(L, "sim.emit: payload values must be numbers, strings or booleans");
+      lua_pop(L, 1);
+    }
+  }
+  // pass 2: build the JSON text; raw reads only, so no Lua error can interrupt the std::string
+  {
+    std::string json = "{";
+    if (has_payload) {
+      bool first = true;
+      lua_pushnil(L);
+      while (lua_next(L, 2) != 0) {
+        if (!first) json += ",";
+        first = false;
+        std::size_t kl = 0;
+        const char* k = lua_tolstring(L, -2, &kl);  // a string key: no conversion
+        json += "\"";
+        append_escaped(json, k, kl);
+        json += "\":";
+        const int vt = lua_type(L, -1);
+        if (vt == LUA_TNUMBER) {
+          char num[64];
+          const double v = lua_tonumber(L, -1);
+          std::snprintf(num, sizeof num, std::isfinite(v) ? "%.17g" : "null", v);
+          json += num;
+        } else if (vt == LUA_TBOOLEAN) {
+          json += lua_toboolean(L, -1) ? "true" : "false";
+        } else {
+          std::size_t len = 0;
+          const char* sv = lua_tolstring(L, -1, &len);
+          json += "\"";
+          append_escaped(json, sv, len);
+          json += "\"";
+        }
+        lua_pop(L, 1);
+      }
+    }
+    json += "}";
+    runner->emit(type, json);
+  }
+  return 0;
+}
+
+int sim_hint(lua_State* L) {
+  ProcedureRunner* runner = runner_or_error(L, "hint");
+  runner->show_hint(luaL_checkstring(L, 1));
+  return 0;
+}
+
+int sim_fail(lua_State* L) {
+  ProcedureRunner* runner = runner_or_error(L, "fail");
+  runner->request_failure(luaL_checkstring(L, 1), lua_toboolean(L, 2) != 0);
+  return 0;
+}
+
+int sim_current_step(lua_State* L) {
+  ProcedureRunner* runner = runner_or_error(L, "current_step");
+  if (runner->current_step() < 0) {
+    lua_pushnil(L);
+    return 1;
+  }
+  lua_pushstring(L, runner->scenario().procedure.steps[static_cast<std::size_t>(runner->current_step())].name.c_str());
+  return 1;
+}
+
+#undef RUNNER
+
+}  // namespace
+
+void bind_sim(lua_State* L) {
+  const luaL_Reg fns[] = {{"time", sim_time},
+                          {"step_time", sim_step_time},
+                          {"tip", sim_tip},
+                          {"tip_in", sim_tip_in},
+                          {"tip_distance", sim_tip_distance},
+                          {"jaw_closed", sim_jaw_closed},
+                          {"grasped", sim_grasped},
+                          {"grasped_in", sim_grasped_in},
+                          {"force", sim_force},
+                          {"strain", sim_strain},
+                          {"exposed", sim_exposed},
+                          {"in_contact", sim_in_contact},
+                          {"region_center", sim_region_center},
+                          {"distance", sim_distance},
+                          {"count", sim_count},
+                          {"emit", sim_emit},
+                          {"hint", sim_hint},
+                          {"fail", sim_fail},
+                          {"current_step", sim_current_step},
+                          {nullptr, nullptr}};
+  lua_newtable(L);
+  luaL_setfuncs(L, fns, 0);
+  lua_setglobal(L, "sim");
+}
+
+}  // namespace trocar::lua::detail

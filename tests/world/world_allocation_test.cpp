@@ -1,0 +1,100 @@
+// After warm-up, World::step() allocates nothing: a tool pressing and sliding on a block, and a
+// grasp held on a sheet. Global operator new is replaced in this executable; counting is switched
+// on only around the measured steps.
+#include <catch2/catch.hpp>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+#include <utility>
+
+#include "trocar/scenes_flap.h"
+#include "world_fixtures.h"
+
+// The replaced operators pair malloc with free; GCC cannot see that through inlining.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t size) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return operator new(size); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+using namespace trocar;
+
+TEST_CASE("world step after warm-up allocates nothing") {
+  WorldDef def;
+  def.tissues.push_back(test::tissue_def("block", test::pinned_block(7, 3, 0.01, 0.0), 2));
+  def.tissues.push_back(test::tissue_def("sheet", test::pinned_sheet(9, 0.005, 0.001), 4));
+  def.tissues[1].tear_strain = 0.01;  // strain events fire too
+  def.instruments.push_back(test::vertical_grasper(Vec3{0.0, 0.0, 0.01}));
+  World world = test::make_world(std::move(def));
+  const InstrumentId tool = world.find_instrument("grasper");
+  auto input_at = [&](int i) {
+    const double t = i * 1e-3;
+    return world.input_for_tip(tool, Vec3{0.003 * std::sin(5.0 * t), 0.0, 0.001 - 0.01 * t}, 0.0, false);
+  };
+  for (int i = 0; i < 300; ++i) {
+    world.set_instrument_input(tool, input_at(i));
+    world.step(1e-3);
+  }
+  REQUIRE(world.contact_count(tool) > 0);
+  RenderSnapshot snap;
+  world.fill_render_snapshot(snap);
+  g_allocations = 0;
+  g_counting = true;
+  for (int i = 300; i < 400; ++i) {
+    world.set_instrument_input(tool, input_at(i));
+    world.step(1e-3);
+    world.fill_render_snapshot(snap);
+  }
+  g_counting = false;
+  CHECK(world.contact_count(tool) > 0);
+  CHECK(g_allocations.load() == 0);
+}
+
+TEST_CASE("flap scene: retraction steps after warm-up allocate nothing") {
+  Result<WorldDef> def = build_flap_retraction_scene();
+  REQUIRE(def.ok());
+  World world = test::make_world(std::move(def.value()));
+  const InstrumentId g = world.find_instrument(flap_scene::kGrasper);
+  const double roll = 1.5707963267948966;
+  auto drive = [&](const Vec3& goal, double speed, bool closed, int steps) {
+    for (int i = 0; i < steps; ++i) {
+      const Vec3 now = world.instrument_tip(g);
+      const Vec3 d = goal - now;
+      const double n = norm(d);
+      const Vec3 next = n > speed * 1e-3 ? now + d * (speed * 1e-3 / n) : goal;
+      world.set_instrument_input(g, world.input_for_tip(g, next, roll, closed));
+      world.step(1e-3);
+    }
+  };
+  drive(Vec3{0.0, 0.016, 0.002}, 0.1, false, 700);
+  drive(world.instrument_tip(g), 0.0, true, 50);
+  drive(Vec3{0.0, 0.0, 0.035}, 0.05, true, 300);  // warm-up of the retraction
+  REQUIRE(world.grasped_count(g) > 0);
+  g_allocations = 0;
+  g_counting = true;
+  drive(Vec3{0.0, 0.0, 0.035}, 0.05, true, 300);
+  g_counting = false;
+  CHECK(g_allocations.load() == 0);
+}
+
+TEST_CASE("the world allocation counter itself works") {
+  g_allocations = 0;
+  g_counting = true;
+  auto* v = new std::vector<int>(100);
+  g_counting = false;
+  delete v;
+  CHECK(g_allocations.load() >= 1);
+}
