@@ -9,6 +9,7 @@
 
 #include "args.h"
 #include "command.h"
+#include "replay_physics.h"
 
 #if TROCAR_METRICS_AVAILABLE
 #include "trocar/metrics/metrics.h"
@@ -20,16 +21,20 @@ namespace trocar::app {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: trocar replay SESSION [--db FILE] [--tolerance REL]\n"
+    "usage: trocar replay SESSION [--db FILE] [--tolerance REL] [--scenario FILE.lua [--data DIR]]\n"
     "\n"
     "  Reads the session's tool samples back in time order, recomputes every built-in metric with\n"
     "  the metric settings stored with the session, and compares with the stored values.\n"
     "  --tolerance REL  relative tolerance (default 1e-6; absolute 1e-9 near zero)\n"
     "  --db FILE        session database (default: see 'trocar report --help')\n"
+    "  --scenario FILE  re-run the session through this scenario's physics with the replay device\n"
+    "                   (the stored samples drive the instrument) and compare the metrics of that run\n"
+    "                   (default tolerance then 1e-3: samples are stored as float32)\n"
+    "  --data DIR       folder holding assets/ and scenarios/ (with --scenario)\n"
     "  exit 0: all metrics reproduced; 1: a mismatch, or the session cannot be read";
 
 int run_replay(const std::vector<std::string>& argv) {
-  Args args("replay", {}, {"--db", "--tolerance"});
+  Args args("replay", {}, {"--db", "--tolerance", "--scenario", "--data"});
   if (!args.parse(argv)) return usage_error("replay", args.error());
   if (args.help()) {
     std::printf("%s\n", kUsage);
@@ -41,6 +46,9 @@ int run_replay(const std::vector<std::string>& argv) {
   if (*end != '\0' || id <= 0) return usage_error("replay", "SESSION must be a positive session id");
   double tol = 1e-6;
   if (!args.get_double("--tolerance", 1e-6, &tol) || !(tol >= 0)) return usage_error("replay", "--tolerance expects a number >= 0");
+  if (const std::string scenario = args.get_or("--scenario", ""); !scenario.empty())  // through the physics
+    return replay_through_physics(scenario, args.get_or("--data", ""), args.get_or("--db", ""), id,
+                                  args.get_or("--tolerance", "").empty() ? 1e-3 : tol);
 #if TROCAR_METRICS_AVAILABLE
   using namespace trocar::metrics;
   auto store = Store::open(args.get_or("--db", Store::default_path()), Store::Mode::ReadOnly);

@@ -5,6 +5,7 @@
 
 #include "args.h"
 #include "command.h"
+#include "json_text.h"
 
 #if TROCAR_BENCH_AVAILABLE
 #include "trocar/bench/stress.h"
@@ -13,17 +14,6 @@
 namespace trocar::app {
 namespace {
 
-#if TROCAR_BENCH_AVAILABLE
-std::string json_escape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) continue;
-    o += c;
-  }
-  return o;
-}
-#endif
 
 int run_stress_cmd(const std::vector<std::string>& argv) {
 #if TROCAR_BENCH_AVAILABLE
@@ -59,12 +49,12 @@ int run_stress_cmd(const std::vector<std::string>& argv) {
     std::printf("[\n");
     for (std::size_t i = 0; i < rows.size(); ++i) {
       const auto& r = rows[i];
-      std::printf("  {\"case\": \"%s\", \"integrator\": \"%s\", \"pass\": %s, \"energy_ratio\": %.6g, "
+      std::printf("  {\"case\": \"%s\", \"integrator\": \"%s\", \"pass\": %s, \"energy_ratio\": %s, "
                   "\"recovered\": %s, \"steps\": %ld, \"max_displacement_m\": %.6g, "
                   "\"displacement_bound_m\": %.6g, \"nan_seen\": %s, \"guard_interventions\": %d, "
                   "\"note\": \"%s\"}%s\n",
                   r.case_name.c_str(), r.integrator.c_str(), r.pass ? "true" : "false",
-                  r.energy_ratio, r.recovered ? "true" : "false", r.steps, r.max_displacement,
+                  json_number(r.energy_ratio).c_str(), r.recovered ? "true" : "false", r.steps, r.max_displacement,
                   r.displacement_bound, r.nan_seen ? "true" : "false", r.guard_interventions,
                   json_escape(r.note).c_str(), i + 1 < rows.size() ? "," : "");
     }

@@ -8,6 +8,7 @@
 
 #include "args.h"
 #include "command.h"
+#include "json_text.h"
 
 #if TROCAR_BENCH_AVAILABLE
 #include "trocar/bench/validation.h"
@@ -16,35 +17,6 @@
 namespace trocar::app {
 namespace {
 
-#if TROCAR_BENCH_AVAILABLE
-std::string json_escape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    switch (c) {
-      case '"': o += "\\\""; break;
-      case '\\': o += "\\\\"; break;
-      case '\n': o += "\\n"; break;
-      case '\t': o += "\\t"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", c);
-          o += buf;
-        } else {
-          o += c;
-        }
-    }
-  }
-  return o;
-}
-
-std::string json_number(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
-}
-#endif
 
 int run_validate(const std::vector<std::string>& argv) {
   Args args("validate", {"--json", "--quick", "--help", "--list"}, {"--case"});

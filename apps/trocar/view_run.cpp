@@ -26,16 +26,8 @@ Result<lua::SessionResult> run_session_with_view(lua::Scenario& scenario, lua::S
     owned = std::make_unique<KeyboardMouseDevice>(
         scenario.world.instruments.empty() ? Vec3{} : scenario.world.instruments.front().initial_tip);
     keys = owned.get();
-    // the session gets a forwarding device; `owned` lives until the window thread has ended
-    struct Forward final : haptics::Device {
-      KeyboardMouseDevice* d;
-      explicit Forward(KeyboardMouseDevice* dev) : d(dev) {}
-      const char* name() const override { return d->name(); }
-      haptics::DeviceLimits limits() const override { return d->limits(); }
-      haptics::DeviceStatus read(double now, haptics::DeviceInput* out) override { return d->read(now, out); }
-      haptics::DeviceStatus write(const haptics::DeviceOutput& out) override { return d->write(out); }
-    };
-    options.make_device = [keys]() -> std::unique_ptr<haptics::Device> { return std::make_unique<Forward>(keys); };
+    // the session owns a forwarding device; `owned` lives until the window thread has ended
+    options.make_device = [keys]() { return forwarding_device(*keys); };
     std::printf("keyboard/mouse device: W/S A/D move the tip in the image, I/K or wheel insert/retract,\n"
                 "left-drag moves, Space toggles the jaws, Q/E roll, 1/2 buttons, Esc or close ends.\n");
   }
@@ -81,7 +73,6 @@ Result<lua::SessionResult> run_session_with_view(lua::Scenario& scenario, lua::S
   }
   window.request_close();
   window.join();
-  if (!window.error().empty()) std::fprintf(stderr, "viewer: %s\n", window.error().c_str());
   std::printf("viewer: %llu frames, %.1f frames/s\n", static_cast<unsigned long long>(window.frames_rendered()),
               window.mean_fps());
   return r;

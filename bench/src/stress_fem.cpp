@@ -99,7 +99,7 @@ void fem_inverted_dynamic(std::vector<StressRow>& out) {
     }
     const int inverted1 = row.nan_seen ? -1 : fem_inverted_count(model, st.pos);
     row.energy_ratio = worst;
-    row.recovered = !row.nan_seen && inverted1 == 0;
+    row.recovered = !row.nan_seen && inverted0 > 0 && inverted1 == 0;
     row.pass = row.recovered && worst <= 1.0 && row.max_displacement <= row.displacement_bound;
     row.note = "end face pushed 1.5 h back through the body at t = 0: " + std::to_string(inverted0) +
                " of " + std::to_string(model.tet_count()) + " tets inverted, " +
@@ -148,7 +148,8 @@ void fem_inverted_static(std::vector<StressRow>& out) {
         work += dot(load[i], st.pos[i] - model.node_rest_pos[i]);
     const double u = row.nan_seen ? 1e9 : fem_strain_energy(model, f, st.pos);
     row.energy_ratio = u / (work * (1.0 + 1e-6) + 1e-15);
-    row.recovered = !row.nan_seen && rep.converged && rep.inverted_elements == 0 && diff < 1e-6;
+    row.recovered = !row.nan_seen && inverted0 > 0 && rep.converged && rep.inverted_elements == 0 &&
+                    diff < 1e-6;
     row.pass = row.recovered && row.energy_ratio <= 1.0 && row.max_displacement <= row.displacement_bound;
     row.note = std::to_string(inverted0) + " tets inverted at the start, " +
                std::to_string(rep.inverted_elements) + " at the solution; " +
@@ -326,6 +327,7 @@ void msd_bcc_inverted(std::vector<StressRow>& out) {
     };
     const int ntet = static_cast<int>(s.model.tetrahedra.size());
     StressRow row = run_stress(std::move(s));
+    if (inverted0 == 0) row.pass = false;  // nothing inverted: the case would test nothing
     row.note = "bcc-uniform 7x3x3 lattice, end face pushed 1.5 h through at t = 0: " +
                std::to_string(inverted0) + " of " + std::to_string(ntet) + " tets inverted, " +
                std::to_string(*last_inverted) + " before the last step; " +

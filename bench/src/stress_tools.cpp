@@ -12,6 +12,7 @@
 // passive system), the energy must never rise above that plus 5%.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <limits>
 #include <string>
@@ -29,6 +30,12 @@ namespace {
 
 constexpr double kTick = 1e-3;     // s, the world step of a session
 constexpr double kMaxSpeed = 20.0; // m/s, the StepGuard's default speed limit: above it is a blow-up
+
+std::string sci(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
 
 // 7 x 7 x 3 nodes at 1 cm (6 x 6 x 2 cm), top face at z = 0, bottom layer pinned; k = 40 N/m,
 // 1 g nodes, node damping 0.03 N s/m (the world tests' block).
@@ -150,7 +157,7 @@ void pose_jump(std::vector<StressRow>& out) {
       }
       row.nan_seen = !finite || (flags & kStepNonFinite);
       row.energy_ratio = worst;
-      row.recovered = finite && !(flags & kStepNonFinite) && vmax < kMaxSpeed;
+      row.recovered = finite && !(flags & kStepNonFinite) && vmax < kMaxSpeed && jump > 0.099;
       row.pass = row.recovered && worst <= 1.0 && row.max_displacement <= row.displacement_bound;
       row.note = "tip jumped " + std::to_string(jump * 1e3) + " mm in one tick (" +
                  std::to_string(jr.substeps) + " collision sub-steps), then held 1 s; peak node speed " +
@@ -238,7 +245,7 @@ void nan_pose_haptic(std::vector<StressRow>& out) {
   StressRow row;
   row.case_name = "tool-nan-pose";
   row.integrator = "haptic-core";
-  row.displacement_bound = hs.limits.max_force;
+  row.displacement_bound = hs.limits.max_force * (1.0 + 1e-12);  // relative round-off of the clamp
   int bad_inputs = 0, flagged_inputs = 0, bad_velocity_models = 0;
   bool finite = true;
   double max_rate = 0.0;
@@ -270,10 +277,9 @@ void nan_pose_haptic(std::vector<StressRow>& out) {
   }
   row.nan_seen = !finite;
   // the energy column holds the largest force change over the rate limit for this row
-  row.energy_ratio = max_rate / hs.limits.max_force_rate;
+  row.energy_ratio = max_rate / (hs.limits.max_force_rate * (1.0 + 1e-9));  // round-off of dF / T
   row.recovered = finite && flagged_inputs == bad_inputs;
-  row.pass = row.recovered && row.max_displacement <= row.displacement_bound * (1.0 + 1e-12) &&
-             row.energy_ratio <= 1.0 + 1e-9;
+  row.pass = row.recovered && row.max_displacement <= row.displacement_bound && row.energy_ratio <= 1.0;
   row.note = "columns: max disp = max |F| sent (N) vs the device's max force; energy ratio = max "
              "|dF/dt| / max_force_rate; " + std::to_string(bad_inputs) +
              " NaN/Inf readings, " + std::to_string(flagged_inputs) + " flagged bad-input; " +
@@ -340,8 +346,8 @@ void frozen_device(std::vector<StressRow>& out) {
                     drift < 1e-5 && ke < 1e-9;
     row.pass = row.recovered && worst <= 1.0 && row.max_displacement <= row.displacement_bound;
     row.note = std::to_string(held) + " nodes grasped and still held after 3 s of one pose; drift "
-               "over the last second " + std::to_string(drift * 1e6) + " um (limit 10 um); final "
-               "kinetic energy " + std::to_string(ke) + " J; energy after 1 s never above 1.01 x "
+               "over the last second " + sci(drift * 1e6) + " um (limit 10 um); final "
+               "kinetic energy " + sci(ke) + " J; energy after 1 s never above 1.01 x "
                "its value then (" + std::to_string(e_ref * 1e3) + " mJ, end " +
                std::to_string(e_end * 1e3) + " mJ)";
     out.push_back(row);
@@ -361,7 +367,7 @@ void haptic_10x(std::vector<StressRow>& out) {
     StressRow row;
     row.case_name = "haptic-10x-force";
     row.integrator = mode == haptics::ForceMode::kLocalLinear ? "haptic-local-linear" : "haptic-zero-order-hold";
-    row.displacement_bound = lim.max_force;
+    row.displacement_bound = lim.max_force * (1.0 + 1e-12);  // relative round-off of the clamp
     bool finite = true, fade_monotone = true;
     double max_rate = 0.0, zero_after_bad = -1.0, zero_after_nan = -1.0;
     int clamped = 0;
@@ -398,11 +404,10 @@ void haptic_10x(std::vector<StressRow>& out) {
     }
     const double fade_limit = hs.fade_time + 2.0 * hs.period;
     row.nan_seen = !finite;
-    row.energy_ratio = max_rate / lim.max_force_rate;
+    row.energy_ratio = max_rate / (lim.max_force_rate * (1.0 + 1e-9));  // round-off of dF / T
     row.recovered = finite && fade_monotone && zero_after_bad >= 0.0 && zero_after_bad <= fade_limit &&
                     zero_after_nan >= 0.0 && zero_after_nan <= fade_limit && clamped > 0;
-    row.pass = row.recovered && row.max_displacement <= lim.max_force * (1.0 + 1e-12) &&
-               row.energy_ratio <= 1.0 + 1e-9;
+    row.pass = row.recovered && row.max_displacement <= row.displacement_bound && row.energy_ratio <= 1.0;
     row.note = "columns: max disp = max |F| sent (N) vs max_force " + std::to_string(lim.max_force) +
                " N; energy ratio = max |dF/dt| outside fades / max_force_rate " +
                std::to_string(lim.max_force_rate) + " N/s; " + std::to_string(clamped) +

@@ -341,22 +341,5 @@ Result<TissueModel> load_asset_tets(const std::string& relative) {
   return load_gmsh_model(asset_path(relative));
 }
 
-std::string asset_path(const std::string& relative) {
-  if (const char* env = std::getenv("TROCAR_SOURCE_DIR"); env && *env)
-    return std::string(env) + "/" + relative;
-#ifdef TROCAR_SOURCE_DIR
-  {
-    const std::string p = std::string(TROCAR_SOURCE_DIR) + "/" + relative;
-    if (std::ifstream(p).good()) return p;
-  }
-#endif
-  std::string prefix;
-  for (int up = 0; up < 4; ++up) {
-    const std::string p = prefix + relative;
-    if (std::ifstream(p).good()) return p;
-    prefix += "../";
-  }
-  return relative;
-}
 
 }  // namespace trocar::bench::thesis3d

@@ -3,6 +3,8 @@
 // roller conditions, which node-level pins cannot express), mesh loading and face measurements.
 #pragma once
 
+#include "trocar/bench/assets.h"
+
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -78,7 +80,7 @@ Result<TissueModel> load_asset_tets(const std::string& relative);
 
 /// Absolute path of a repository asset (e.g. "assets/meshes/cube_10.msh"): $TROCAR_SOURCE_DIR
 /// if set, else the source directory compiled in, else the working directory and its parents.
-std::string asset_path(const std::string& relative);
+using trocar::bench::asset_path;  // bench/include/trocar/bench/assets.h
 
 /// Bounding box of the rest positions.
 void bounds(const TissueModel& model, Vec3* lo, Vec3* hi);

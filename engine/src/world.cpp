@@ -186,12 +186,15 @@ Result<World> create_world(WorldDef def) {
     t.model.name = td.name;
     t.state = make_rest_state(t.model);
     t.settings = td.settings;
+    t.use_guard = td.guard;
+    t.guard_settings = td.guard_settings;
     t.gravity_scale = td.gravity_scale;
     t.collide = td.collide;
     t.contact_stiffness = td.contact_stiffness;
     t.contact_damping = td.contact_damping;
     t.contact_margin = td.contact_margin;
     t.tear_strain = td.tear_strain;
+    t.tear_duration = td.tear_duration;
     // surface nodes: those on surface triangles, or every node of a model without triangles
     std::vector<std::uint8_t> on(static_cast<std::size_t>(t.model.node_count()), 0);
     double edge_sum = 0.0;
@@ -236,6 +239,7 @@ Result<World> create_world(WorldDef def) {
     if (t.collide) t.tree->build(t.sample_pos, t.node_radius);
     t.spring_strain.assign(t.model.spring_nodes.size(), 0.0);
     t.spring_over.assign(t.model.spring_nodes.size(), 0);
+    t.spring_over_time.assign(t.model.spring_nodes.size(), 0.0f);
     t.node_strain.assign(on.size(), 0.0f);
   }
   for (const TissueAttachmentDef& ad : def.attachments) {
@@ -325,6 +329,7 @@ Result<World> create_world(WorldDef def) {
   w->ev_release.reserve(16);
   w->ev_grasp_missed.reserve(16);
   w->ev_strain.reserve(256);
+  w->ev_guard.reserve(16);
   w->ev_force.reserve(16);
   w->def = std::move(def);
   return World(std::move(w));
@@ -378,7 +383,10 @@ const std::string& World::name(RegionId id) const {
 void World::set_instrument_input(InstrumentId id, const InstrumentInput& input) {
   const std::int32_t i = impl_->index(id);
   if (i < 0 || !finite3(input.handle_offset) || !std::isfinite(input.roll)) return;
-  impl_->instruments[static_cast<std::size_t>(i)].input = input;
+  InstrumentInput& kept = impl_->instruments[static_cast<std::size_t>(i)].input;
+  kept = input;
+  // the velocity is informational, but it reaches the haptic model: never keep a non-finite one
+  if (!finite3(kept.handle_velocity)) kept.handle_velocity = Vec3{};
 }
 const InstrumentInput& World::instrument_input(InstrumentId id) const {
   static const InstrumentInput none;
@@ -405,7 +413,7 @@ InstrumentInput World::input_for_tip(InstrumentId id, const Vec3& tip, double ro
 StepEvents World::events() const {
   const Impl& w = *impl_;
   return StepEvents{w.ev_contact_begin, w.ev_contact_end, w.ev_grasp, w.ev_release,
-                    w.ev_grasp_missed, w.ev_strain, w.ev_force};
+                    w.ev_grasp_missed, w.ev_strain, w.ev_force, w.ev_guard};
 }
 EventCounts World::event_counts() const { return impl_->counts; }
 EventCounts World::event_counts(InstrumentId id) const {

@@ -1,6 +1,8 @@
 // Private runtime structures of World (engine/src only; Bullet types stay out of public headers).
 #pragma once
 
+#include <optional>
+
 #include <BulletCollision/BroadphaseCollision/btDbvt.h>
 
 #include <cstdint>
@@ -83,6 +85,9 @@ struct TissueRuntime {
   TissueState state;
   StepWorkspace workspace;
   StepSettings settings;
+  bool use_guard = true;
+  StepGuardSettings guard_settings;
+  std::optional<StepGuard> guard;          // built on the first step (allocates then only)
   double gravity_scale = 1.0;
   bool collide = true;
   double contact_stiffness = 0, contact_damping = 0, contact_margin = 0;
@@ -97,7 +102,9 @@ struct TissueRuntime {
   std::vector<Attachment> attachments;      // rebuilt every sub-step (capacity kept)
   std::vector<std::uint8_t> held;           // (nnode) number of jaws holding the node
   std::vector<double> spring_strain;        // (nspring) after the last step
-  std::vector<std::uint8_t> spring_over;    // (nspring) strain above tear_strain
+  std::vector<std::uint8_t> spring_over;    // (nspring) strain above tear_strain (event fired)
+  std::vector<float> spring_over_time;      // (nspring) s, time the strain has been above it
+  double tear_duration = 0.0;               // s, see TissueDef::tear_duration
   std::vector<float> node_strain;           // (nnode) max |strain| of incident springs
   double max_strain = 0.0;
 };
@@ -170,6 +177,7 @@ struct World::Impl {
   std::vector<GraspMissedEvent> ev_grasp_missed;
   std::vector<StrainOverLimitEvent> ev_strain;
   std::vector<ForceOverThresholdEvent> ev_force;
+  std::vector<TissueGuardEvent> ev_guard;
   EventCounts counts;
 
   TissueId tissue_id(std::int32_t i) const { return {static_cast<std::uint32_t>(i) + 1u, serial}; }
@@ -195,7 +203,7 @@ struct World::Impl {
   void build_substep_attachments(double h);
   void detect_contacts(double h);
   void accumulate_instrument_forces();
-  void update_strain_and_events();
+  void update_strain_and_events(double dt);
 };
 
 }  // namespace trocar

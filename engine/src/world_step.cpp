@@ -54,7 +54,7 @@ void World::Impl::build_substep_attachments(double h) {
   }
 }
 
-void World::Impl::update_strain_and_events() {
+void World::Impl::update_strain_and_events(double dt) {
   // contact begin/end per (instrument, tissue), in instrument then tissue order
   for (std::size_t ii = 0; ii < instruments.size(); ++ii) {
     detail::InstrumentRuntime& inst = instruments[ii];
@@ -111,12 +111,18 @@ void World::Impl::update_strain_and_events() {
       nb = std::max(nb, as);
       if (t.tear_strain > 0.0) {
         const bool over = strain > t.tear_strain;
-        if (over && t.spring_over[s] == 0) {
+        float& held_for = t.spring_over_time[s];
+        held_for = over ? held_for + static_cast<float>(dt) : 0.0f;
+        // the event fires once the strain has stayed over the limit for tear_duration (one step
+        // at least), and again only after it fell below
+        const bool counts_as_tear = over && held_for >= static_cast<float>(t.tear_duration) - 1e-9f;
+        if (counts_as_tear && t.spring_over[s] == 0) {
           ev_strain.push_back({tissue_id(static_cast<std::int32_t>(ti)), static_cast<std::int32_t>(s),
                                strain, time});
           ++counts.strain_over_limit;
+          t.spring_over[s] = 1;
         }
-        t.spring_over[s] = over ? 1 : 0;
+        if (!over) t.spring_over[s] = 0;
       }
     }
     t.max_strain = max_s;
@@ -133,6 +139,7 @@ WorldStepReport World::step(double dt) {
   w.ev_grasp_missed.clear();
   w.ev_strain.clear();
   w.ev_force.clear();
+  w.ev_guard.clear();
   if (!(dt > 0.0) || !std::isfinite(dt)) {
     report.flags |= kStepBadInput;
     return report;
@@ -174,7 +181,24 @@ WorldStepReport World::step(double dt) {
       StepInputs inputs;
       inputs.gravity = w.def.gravity * t.gravity_scale;
       inputs.attachments = std::span<const Attachment>(t.attachments.data(), t.attachments.size());
-      const StepReport r = trocar::step(t.model, t.state, inputs, settings, t.workspace);
+      StepReport r;
+      if (t.use_guard) {
+        if (!t.guard) t.guard.emplace(t.model, t.guard_settings);
+        const GuardReport g = t.guard->step(t.model, t.state, inputs, settings, t.workspace);
+        r = g.step;
+        // a retried step is valid; a rejected one or a frozen tissue must not drive the device
+        if (g.action == GuardAction::kRetriedSubsteps || g.action == GuardAction::kRetriedImplicit)
+          r.flags &= ~static_cast<std::uint32_t>(kStepNonFinite);
+        if (g.action == GuardAction::kRejected) r.flags |= kStepGuardRejected;
+        if (g.action == GuardAction::kFrozen) r.flags |= kStepFrozen;
+        for (const GuardEvent& e : t.guard->events()) {
+          w.ev_guard.push_back({w.tissue_id(static_cast<std::int32_t>(ti)), e.action, e.cause, w.time + s * h});
+          ++w.counts.guard;
+        }
+        t.guard->clear_events();
+      } else {
+        r = trocar::step(t.model, t.state, inputs, settings, t.workspace);
+      }
       if (r.flags != kStepOk && report.flags == kStepOk) report.first_bad_tissue = w.tissue_id(static_cast<std::int32_t>(ti));
       report.flags |= r.flags;
     }
@@ -184,7 +208,7 @@ WorldStepReport World::step(double dt) {
 
   w.time += dt;
   ++w.step_count;
-  w.update_strain_and_events();
+  w.update_strain_and_events(dt);
 
   report.contact_count = static_cast<int>(w.contacts.size());
   for (const detail::ContactRecord& c : w.contacts) report.max_penetration = std::max(report.max_penetration, c.depth);

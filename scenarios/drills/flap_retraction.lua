@@ -75,7 +75,6 @@ camera {
 -- the procedure -------------------------------------------------------------------------------
 
 local EXPOSED = 0.75       -- fraction of the target that must be visible from the scope
-local TEAR_STRAIN = 0.4    -- the peritoneum's tear limit (assets/materials.lua)
 local misses = 0
 
 local function holding_flap() return sim.grasped_in("grasper", "flap_edge") > 0 end
@@ -88,7 +87,9 @@ local function retracted()
 end
 
 local no_tear = {
-  when = function() return sim.strain("peritoneum") > TEAR_STRAIN end,
+  -- a tear is the engine's damage event: strain over the limit for the tissue's tear_duration
+  -- (5 ms), so a one-step spike where a jaw touches a light sheet node does not count
+  when = function() return sim.count("tissue_damage") > 0 end,
   message = "the peritoneum tore (strain over the tear limit)",
   critical = true,
 }

@@ -298,6 +298,13 @@ Result<void> ProcedureRunner::dispatch_world_events() {
   }
   if (auto r = dispatch(HandlerKind::kForce, static_cast<int>(v.size()), v.data()); !r.ok()) return r;
 
+  // the engine's step guard (docs/stability.md): logged with the session, no Lua handler
+  for (const TissueGuardEvent& e : ev.guard) {
+    std::snprintf(payload, sizeof payload, "{\"tissue\":\"%s\",\"action\":\"%s\",\"cause\":%u}",
+                  tname(e.tissue), guard_action_name(e.action), static_cast<unsigned>(e.cause));
+    emit("tissue_guard", payload);
+  }
+
   if (!scenario_.procedure.handlers[static_cast<int>(HandlerKind::kTick)].empty()) {
     EventView x;
     x.time = world_.time();

@@ -384,6 +384,7 @@ void read_scene(lua_State* L, const std::vector<Decl>& decls, SceneContext& ctx,
     td.contact_damping = r.non_negative("contact_damping", td.contact_damping);
     td.contact_margin = r.non_negative("contact_margin", td.contact_margin);
     td.tear_strain = r.non_negative("tear_strain", mat.tear_strain);
+    td.tear_duration = r.non_negative("tear_duration", td.tear_duration);
     const double stiffness_scale = r.positive("stiffness", 1.0);
     const Vec3 origin = r.vec3("origin", {});
     if (r.has("fixed")) fixed_decl[d.name] = static_cast<int>(di);

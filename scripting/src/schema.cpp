@@ -39,6 +39,7 @@ std::vector<DeclSpec> make_specs() {
         {"contact_damping", "number", false, "N*s/m per contacting node"},
         {"contact_margin", "number", false, "m, extra tool radius for contact"},
         {"tear_strain", "number", false, "strain over which a spring reports damage (default: material)"},
+        {"tear_duration", "number", false, "s the strain must stay over tear_strain to count as a tear (default 0.005)"},
         {"stiffness", "number", false, "dimensionless multiplier on every spring constant (default 1)"}}},
       {"tissue.chain", false,
        {{"nodes", "integer", true, "node count (>= 2)"},

@@ -245,6 +245,7 @@ Result<SessionResult> run_session(Scenario& scenario, const SessionOptions& opti
     if (auto r = hap.start(*dev.device, print); !r.ok()) abort_reason = "the haptic loop did not start: " + r.error().message();
   }
   const auto wall0 = std::chrono::steady_clock::now();
+  if (hap.threaded()) hap.mark_sim_start();
   double next_progress = options.progress_interval;
   double trajectory_end = dev.duration >= 0 ? dev.duration + kTrajectoryGrace : -1.0;
   if (options.end_after >= 0) trajectory_end = options.end_after;
@@ -273,7 +274,7 @@ Result<SessionResult> run_session(Scenario& scenario, const SessionOptions& opti
         abort_reason = "device " + dev.name + " stopped answering (" + hap.end_message() + ")";
         break;
       }
-      in = hap.latest_input();
+      in = hap.input_at(t);
     } else {
       st = dev.device->read(t, &in);
     }

@@ -88,6 +88,15 @@ Result<void> SessionHaptics::start(haptics::Device& device, std::function<void(c
   return {};
 }
 
+haptics::DeviceInput SessionHaptics::input_at(double t) const {
+  haptics::DeviceInput in = loop_.latest_input();
+  // at most 5 ms either way: a stale reading is held, not extrapolated far
+  const double lead = std::clamp(sim_offset_ + t - in.time, -0.005, 0.005);
+  in.position = in.position + in.linear_velocity * lead;
+  in.time += lead;
+  return in;
+}
+
 void SessionHaptics::publish(const World& world, InstrumentId id, const haptics::DeviceInput& in,
                              std::uint32_t step_flags) {
   loop_.publish(tip_space_force_model(world, id, in, loop_.now(), step_flags));

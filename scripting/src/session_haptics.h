@@ -55,6 +55,12 @@ class SessionHaptics {
   bool running() const { return loop_.running(); }
   std::string end_message() const { return loop_.report().message; }
   haptics::DeviceInput latest_input() const { return loop_.latest_input(); }
+  /// The device state at simulated time `t` (s): the latest reading moved along its own velocity
+  /// from the reading's loop time to `t` (first-order hold). Physics steps wake up with sleep
+  /// jitter, so without this a step would sometimes see the same 1 ms reading twice and the next
+  /// one skip a reading: a 2 ms jump of the tool in one step. Call mark_sim_start() at t = 0.
+  haptics::DeviceInput input_at(double t) const;
+  void mark_sim_start() { sim_offset_ = loop_.now(); }
   /// Publishes the world's model after a step (physics thread).
   void publish(const World& world, InstrumentId id, const haptics::DeviceInput& in, std::uint32_t step_flags);
 
@@ -83,6 +89,7 @@ class SessionHaptics {
   std::size_t period_count_ = 0;
   std::uint64_t missed_ = 0;
   double max_period_ = 0.0, max_force_ = 0.0, last_now_ = -1.0;
+  double sim_offset_ = 0.0;  // s, loop clock at simulated time 0
   std::atomic<std::uint64_t> ticks_{0};
 };
 
@@ -91,7 +98,7 @@ double percentile_sorted(std::vector<double>& v, double q);
 
 #if TROCAR_METRICS_AVAILABLE
 /// Stores the haptic statistics and the physics step times as perf_counters of the session at
-/// session time `t` (names in docs/haptics.md, "Sessions").
+/// session time `t` (names in docs/performance.md, "Drill (flap retraction)").
 Result<void> store_session_counters(metrics::Store& store, std::int64_t session, double t,
                                     const HapticStats& h, double step_median, double step_p99,
                                     std::uint64_t physics_steps);

@@ -3,6 +3,8 @@
 // on only around the measured steps.
 #include <catch2/catch.hpp>
 
+#include "allocation_counter.h"
+
 #include <atomic>
 #include <cstdlib>
 #include <new>
@@ -11,24 +13,8 @@
 #include "trocar/scenes_flap.h"
 #include "world_fixtures.h"
 
-// The replaced operators pair malloc with free; GCC cannot see that through inlining.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+using trocar::test::g_allocations;
+using trocar::test::g_counting;
 
 using namespace trocar;
 

@@ -79,6 +79,8 @@ enum StepFlags : std::uint32_t {
   kStepNewtonNotConverged = 1u << 1,
   kStepLinearNotConverged = 1u << 2,
   kStepBadInput = 1u << 3,          ///< an input (attachment, dt) was invalid and was ignored
+  kStepGuardRejected = 1u << 4,     ///< the StepGuard rolled the step back and kept the last good state
+  kStepFrozen = 1u << 5,            ///< the StepGuard has frozen the tissue (see step_guard.h)
 };
 
 struct StepReport {

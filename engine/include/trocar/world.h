@@ -48,6 +48,7 @@
 #include "trocar/render_snapshot.h"
 #include "trocar/result.h"
 #include "trocar/step.h"
+#include "trocar/step_guard.h"
 #include "trocar/tissue_model.h"
 #include "trocar/tissue_state.h"
 #include "trocar/vec3.h"
@@ -94,6 +95,16 @@ struct TissueDef {
   /// Engineering strain (l-L)/L above which a spring counts as over the limit (a tear event;
   /// the spring is not removed). 0 = no strain events.
   double tear_strain = 0.0;
+  /// s, how long a spring's strain must stay above tear_strain before it counts as a tear event.
+  /// Damage takes time; this also keeps one-step strain spikes from contact chatter (a light sheet
+  /// node touched and released by a jaw within a millisecond) from counting as tears.
+  double tear_duration = 0.005;
+  /// Run-time guard (trocar/step_guard.h): every step is checked and, if it fails, rolled back and
+  /// retried with substeps or backward Euler; repeated failure freezes the tissue. Each
+  /// intervention is a GuardEvent; a rejected step or a frozen tissue flags the haptic model bad,
+  /// so the device force fades out.
+  bool guard = true;
+  StepGuardSettings guard_settings;
 };
 
 /// Node-index pair of an inter-tissue attachment: node `a` of tissue_a with node `b` of tissue_b.
@@ -252,6 +263,8 @@ struct GraspMissedEvent { InstrumentId instrument; Vec3 tip; double time = 0; };
 struct StrainOverLimitEvent { TissueId tissue; std::int32_t spring = 0; double strain = 0; double time = 0; };
 /// |instrument force| rose above the instrument's force_threshold (fires again after it fell below).
 struct ForceOverThresholdEvent { InstrumentId instrument; double force = 0; double threshold = 0; double time = 0; };
+/// The tissue's step guard intervened: retried, rejected the step, or froze the tissue.
+struct TissueGuardEvent { TissueId tissue; GuardAction action = GuardAction::kNone; std::uint32_t cause = 0; double time = 0; };
 
 struct StepEvents {
   std::span<const ContactBeginEvent> contact_begin;
@@ -261,12 +274,13 @@ struct StepEvents {
   std::span<const GraspMissedEvent> grasp_missed;
   std::span<const StrainOverLimitEvent> strain_over_limit;
   std::span<const ForceOverThresholdEvent> force_over_threshold;
+  std::span<const TissueGuardEvent> guard;
 };
 
 /// Cumulative event totals since create_world().
 struct EventCounts {
   std::uint64_t contact_begin = 0, contact_end = 0, grasp = 0, release = 0, grasp_missed = 0,
-                strain_over_limit = 0, force_over_threshold = 0;
+                strain_over_limit = 0, force_over_threshold = 0, guard = 0;
 };
 
 struct WorldStepReport {

@@ -392,9 +392,16 @@ void SceneRenderer::Impl::update_hud(const HudInfo& h) {
   std::snprintf(buf, sizeof buf, "%d:%04.1f", static_cast<int>(h.time / 60.0), std::fmod(h.time, 60.0));
   clock->SetInput(buf);
   clock->SetDisplayPosition(static_cast<int>(w - pad), static_cast<int>(hgt - pad));
+  // the newest three messages, cut to the space left of the force gauge (about 0.5 font size per char)
   std::string msg;
-  const std::size_t first = h.messages.size() > 4 ? h.messages.size() - 4 : 0;
-  for (std::size_t i = first; i < h.messages.size(); ++i) msg += (msg.empty() ? "" : "\n") + h.messages[i];
+  const std::size_t max_chars =
+      static_cast<std::size_t>(std::max(10.0, 0.66 * w / (0.5 * messages->GetTextProperty()->GetFontSize())));
+  const std::size_t first = h.messages.size() > 3 ? h.messages.size() - 3 : 0;
+  for (std::size_t i = first; i < h.messages.size(); ++i) {
+    std::string line = h.messages[i];
+    if (line.size() > max_chars) line = line.substr(0, max_chars - 3) + "...";
+    msg += (msg.empty() ? "" : "\n") + line;
+  }
   messages->SetInput(msg.c_str());
   messages->SetDisplayPosition(static_cast<int>(pad), static_cast<int>(pad));
   messages->SetVisibility(msg.empty() ? 0 : 1);

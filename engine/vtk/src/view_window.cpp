@@ -97,6 +97,18 @@ Vec3 KeyboardMouseDevice::last_force() const {
   return force_;
 }
 
+std::unique_ptr<haptics::Device> forwarding_device(KeyboardMouseDevice& keys) {
+  struct Forward final : haptics::Device {
+    KeyboardMouseDevice* d;
+    explicit Forward(KeyboardMouseDevice* dev) : d(dev) {}
+    const char* name() const override { return d->name(); }
+    haptics::DeviceLimits limits() const override { return d->limits(); }
+    haptics::DeviceStatus read(double now, haptics::DeviceInput* out) override { return d->read(now, out); }
+    haptics::DeviceStatus write(const haptics::DeviceOutput& out) override { return d->write(out); }
+  };
+  return std::make_unique<Forward>(&keys);
+}
+
 // ---- interactor style: the mapping above, no camera manipulation --------------------------------
 
 namespace {
@@ -173,13 +185,13 @@ void ViewerWindow::start() {
   thread_ = std::thread([this] { run(); });
 }
 
-void ViewerWindow::join() {
-  if (thread_.joinable()) thread_.join();
+void ViewerWindow::inject_key(const std::string& keysym) {
+  std::lock_guard<std::mutex> lock(keys_mutex_);
+  pending_keys_.push_back(keysym);
 }
 
-std::string ViewerWindow::error() const {
-  std::lock_guard<std::mutex> lock(error_mutex_);
-  return error_;
+void ViewerWindow::join() {
+  if (thread_.joinable()) thread_.join();
 }
 
 void ViewerWindow::run() {
@@ -206,21 +218,31 @@ void ViewerWindow::run() {
   while (!exit_seen.load() && !close_requested_.load()) {
     if (simulate_close_.exchange(false)) interactor->ExitCallback();
     interactor->ProcessEvents();
+    std::vector<std::string> keys;
+    {
+      std::lock_guard<std::mutex> lock(keys_mutex_);
+      keys.swap(pending_keys_);
+    }
+    for (const std::string& k : keys) {  // through the interactor, as the X event handler does
+      interactor->SetKeyEventInformation(0, 0, 0, 0, k.c_str());
+      interactor->InvokeEvent(vtkCommand::KeyPressEvent, nullptr);
+      interactor->InvokeEvent(vtkCommand::KeyReleaseEvent, nullptr);
+    }
     if (exit_seen.load()) break;
     const bool fresh = buffer_.acquire();
     have_frame = have_frame || fresh;
     if (have_frame) {  // re-render every period (also redraws after expose/resize)
       const ViewFrame& f = buffer_.front();
       renderer.render(f);
-      const std::uint64_t n = frames_.fetch_add(1) + 1;
-      const double wall = std::chrono::duration<double>(clock::now() - t0).count();
-      if (wall > 0) fps_.store(static_cast<double>(n) / wall);
       if (settings_.input && f.snapshot.camera.present && !f.snapshot.instruments.empty()) {
         const CameraSnapshot& c = f.snapshot.camera;
         const Vec3 right = unit_or(cross(c.view_direction, c.up), Vec3{1, 0, 0});
         const InstrumentSnapshot& is = f.snapshot.instruments.front();
         settings_.input->set_frame(right, c.up, unit_or(is.tip - is.port, Vec3{0, 0, -1}));
       }
+      const std::uint64_t n = frames_.fetch_add(1) + 1;  // after set_frame: showing() implies the mapping is set
+      const double wall = std::chrono::duration<double>(clock::now() - t0).count();
+      if (wall > 0) fps_.store(static_cast<double>(n) / wall);
     }
     next += std::chrono::duration_cast<clock::duration>(period);
     const auto now = clock::now();

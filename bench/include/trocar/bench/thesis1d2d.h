@@ -3,6 +3,8 @@
 // transverse solve of a flat preloaded network, mesh refinement and asset lookup.
 #pragma once
 
+#include "trocar/bench/assets.h"
+
 #include <cstdint>
 #include <map>
 #include <string>
@@ -43,6 +45,6 @@ void refine_triangles(std::vector<Vec3>& nodes, std::vector<Triangle>& triangles
 
 /// Path of a repository file: $TROCAR_SOURCE_DIR/relative if set, else the compiled-in source
 /// directory, else relative to the working directory or up to four parents.
-std::string asset_path(const std::string& relative);
+using trocar::bench::asset_path;  // bench/include/trocar/bench/assets.h
 
 }  // namespace trocar::bench::thesis1d2d

@@ -1,5 +1,5 @@
 // HapticStats: how the haptic side of a session ran, for the end-of-run report and the session's
-// perf_counters (names in docs/haptics.md, "Sessions").
+// perf_counters (names in docs/performance.md, "Drill (flap retraction)").
 //
 // Two modes (SessionOptions::realtime):
 //  - threaded: the real HapticLoop thread ran at 1 kHz against the device while physics stepped on

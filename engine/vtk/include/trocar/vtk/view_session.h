@@ -30,8 +30,8 @@ class SessionHud {
   /// messages; progress and banner lines are left out.
   void add_message(const std::string& line) {
     if (line.empty() || line.rfind("  ...", 0) == 0 || line.rfind("scenario '", 0) == 0 ||
-        line.rfind("no --device", 0) == 0)
-      return;
+        line.rfind("no --device", 0) == 0 || line.find("' started") != std::string::npos)
+      return;  // a step start is already the HUD's instruction line
     push(line);
   }
 

@@ -23,6 +23,7 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "trocar/haptics/device.h"
 #include "trocar/vtk/view_frame.h"
@@ -72,6 +73,10 @@ class KeyboardMouseDevice final : public haptics::Device {
   Vec3 force_;
 };
 
+/// A device for the session that forwards to `keys` (which must outlive it): the session owns and
+/// destroys what SessionOptions::make_device returns, the viewer keeps the KeyboardMouseDevice.
+std::unique_ptr<haptics::Device> forwarding_device(KeyboardMouseDevice& keys);
+
 struct ViewerSettings {
   ViewOptions view;                    // offscreen is forced off
   double max_fps = 60.0;               // render rate cap
@@ -96,13 +101,14 @@ class ViewerWindow {
   /// Makes the render thread close the window through the same path as the window manager's close
   /// button (the interactor's exit callback). For tests and scripted demos.
   void simulate_user_close() { simulate_close_.store(true); }
+  /// Queues a key press + release (X keysym name) that the render thread delivers through the
+  /// interactor and its style, exactly as a real key event. For tests and scripted demos.
+  void inject_key(const std::string& keysym);
   void join();
 
   std::uint64_t frames_rendered() const { return frames_.load(); }
   /// Mean render rate over the window's life, frames per wall-clock second.
   double mean_fps() const { return fps_.load(); }
-  /// Error text if the window could not open ("" otherwise).
-  std::string error() const;
 
  private:
   void run();
@@ -112,8 +118,8 @@ class ViewerWindow {
   std::atomic<bool> closed_{false}, close_requested_{false}, simulate_close_{false};
   std::atomic<std::uint64_t> frames_{0};
   std::atomic<double> fps_{0.0};
-  mutable std::mutex error_mutex_;
-  std::string error_;
+  std::mutex keys_mutex_;
+  std::vector<std::string> pending_keys_;
 };
 
 }  // namespace trocar::vtk
