@@ -1,4 +1,5 @@
 // trocar stress [--case NAME] [--json] [--list]: the hard-case catalogue of [stability].
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -14,6 +15,17 @@
 namespace trocar::app {
 namespace {
 
+
+#if TROCAR_BENCH_AVAILABLE
+// a step in microseconds for the table: "-" when not given, "inf" when unconditional
+std::string micro(double s) {
+  if (!(s > 0.0)) return "-";
+  if (!std::isfinite(s)) return "inf";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f", s * 1e6);
+  return buf;
+}
+#endif
 
 int run_stress_cmd(const std::vector<std::string>& argv) {
 #if TROCAR_BENCH_AVAILABLE
@@ -52,21 +64,25 @@ int run_stress_cmd(const std::vector<std::string>& argv) {
       std::printf("  {\"case\": \"%s\", \"integrator\": \"%s\", \"pass\": %s, \"energy_ratio\": %s, "
                   "\"recovered\": %s, \"steps\": %ld, \"max_displacement_m\": %.6g, "
                   "\"displacement_bound_m\": %.6g, \"nan_seen\": %s, \"guard_interventions\": %d, "
-                  "\"note\": \"%s\"}%s\n",
+                  "\"dt_s\": %s, \"stable_dt_s\": %s, \"note\": \"%s\"}%s\n",
                   r.case_name.c_str(), r.integrator.c_str(), r.pass ? "true" : "false",
                   json_number(r.energy_ratio).c_str(), r.recovered ? "true" : "false", r.steps, r.max_displacement,
                   r.displacement_bound, r.nan_seen ? "true" : "false", r.guard_interventions,
+                  r.dt > 0.0 ? json_number(r.dt).c_str() : "null",
+                  r.stable_dt > 0.0 ? json_number(r.stable_dt).c_str() : "null",
                   json_escape(r.note).c_str(), i + 1 < rows.size() ? "," : "");
     }
     std::printf("]\n");
   } else {
-    std::printf("%-20s %-24s %8s %11s %8s %5s %9s %6s %5s\n", "case", "integrator", "steps",
-                "max disp mm", "E ratio", "NaN", "recovered", "guard", "pass");
+    std::printf("%-20s %-24s %8s %11s %8s %5s %9s %6s %9s %10s %5s\n", "case", "integrator",
+                "steps", "max disp mm", "E ratio", "NaN", "recovered", "guard", "dt us",
+                "stable us", "pass");
     for (const auto& r : rows)
-      std::printf("%-20s %-24s %8ld %11.3f %8.4f %5s %9s %6d %5s%s%s\n", r.case_name.c_str(),
+      std::printf("%-20s %-24s %8ld %11.3f %8.4f %5s %9s %6d %9s %10s %5s%s%s\n", r.case_name.c_str(),
                   r.integrator.c_str(), r.steps, r.max_displacement * 1e3, r.energy_ratio,
                   r.nan_seen ? "yes" : "no", r.recovered ? "yes" : "no", r.guard_interventions,
-                  r.pass ? "PASS" : "FAIL", r.note.empty() ? "" : "  ", r.note.c_str());
+                  micro(r.dt).c_str(), micro(r.stable_dt).c_str(), r.pass ? "PASS" : "FAIL",
+                  r.note.empty() ? "" : "  ", r.note.c_str());
     std::printf("%zu rows, %s\n", rows.size(), all ? "all pass" : "FAILURES");
   }
   return all ? kExitOk : kExitFailure;
@@ -81,7 +97,8 @@ CommandRegistration reg{"stress", "run the numerical-stability hard-case catalog
                         "usage: trocar stress [--case NAME] [--json] [--list]\n"
                         "  Runs each hard case per integrator and prints steps, max displacement,\n"
                         "  energy ratio (E / (E0 + work in + tolerance), <= 1 passes), NaN seen,\n"
-                        "  recovered, pass. Exits 1 if any case fails.",
+                        "  recovered, guard interventions, the step used and the integrator's\n"
+                        "  stable-step estimate (trocar/stable_step.h), pass. Exits 1 if any case fails.",
                         &run_stress_cmd};
 
 }  // namespace

@@ -71,6 +71,9 @@ StressRow run_stress(StressSpec spec) {
       estimate_stable_step(model, state, spec.inputs, Integrator::kSymplecticEuler,
                            StableStepMethod::kPowerIteration).omega_max;
   const double h = spec.settings.dt / std::max(1, spec.settings.substeps);
+  row.dt = h;
+  row.stable_dt = estimate_stable_step(model, state, spec.inputs, spec.settings.integrator,
+                                       StableStepMethod::kPowerIteration).dt_max;
   double tol_rel = 0.01;
   // capped at omega h = 1: a run that needs more is not one we call stable
   const double wh = std::min(1.0, omega * h);

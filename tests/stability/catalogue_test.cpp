@@ -24,6 +24,9 @@ void require_all_pass(const char* name) {
     CHECK(r.energy_ratio <= 1.0);
     CHECK(r.max_displacement <= r.displacement_bound);
     CHECK(r.pass);
+    // every MSD row carries its stable-step estimate (the damping part of it is a Gershgorin
+    // bound, so explicit rows may run somewhat above it and still be stable: compress-10pct)
+    CHECK(r.stable_dt > 0.0);
   }
 }
 }  // namespace
@@ -41,6 +44,7 @@ TEST_CASE("stress: explicit integrators above their limit are rescued by the gua
   for (const StressRow& r : run_case("explicit-over-limit")) {
     INFO(r.integrator << ": " << r.note);
     CHECK(r.guard_interventions > 0);
+    CHECK(r.dt > 2.9 * r.stable_dt);  // the case really asks for 3x the estimate
     CHECK(r.recovered);
     CHECK(r.pass);
   }

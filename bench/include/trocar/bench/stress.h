@@ -23,6 +23,9 @@ struct StressRow {
   bool nan_seen = false;      // a NaN/Inf appeared in some attempted step (caught or not)
   bool recovered = true;      // the final state is valid (finite; guard interventions allowed)
   int guard_interventions = 0;
+  double stable_dt = 0.0;     // s, the integrator's stable-step estimate at the start (power
+                              // iteration, trocar/stable_step.h); inf = unconditional, 0 = not given
+  double dt = 0.0;            // s, the (sub)step the case used
   bool pass = false;
   std::string note;
 };
