@@ -26,6 +26,7 @@ StepGuard::StepGuard(const TissueModel& model, StepGuardSettings settings)
                                                       StableStepMethod::kPowerIteration);
   omega_max_ = est.omega_max;
   dt_stable_ = est.dt_max;
+  for (NodeKind k : model.node_kind) has_kinematic_ = has_kinematic_ || k == NodeKind::kKinematic;
 }
 
 namespace {
@@ -107,6 +108,7 @@ GuardReport StepGuard::step(const TissueModel& model, TissueState& state, const 
     state.step_count += 1;
     out.action = GuardAction::kFrozen;
     out.frozen = true;
+    out.step.flags |= kStepFrozen;
     return out;
   }
   // the rollback target: copy into preallocated arrays (no allocation after the first step)
@@ -116,9 +118,12 @@ GuardReport StepGuard::step(const TissueModel& model, TissueState& state, const 
   good_.external_force.assign(state.external_force.begin(), state.external_force.end());
   good_.time = state.time;
   good_.step_count = state.step_count;
-  // forces at the start of the step: the driver-work estimate needs both ends of the step
-  force_before_.resize(state.pos.size());
-  compute_forces(model, state.pos, state.vel, state.external_force, inputs, force_before_);
+  // forces at the start of the step: the driver-work estimate of kinematic nodes needs both ends
+  // of the step (models without driven nodes skip this spring pass)
+  if (has_kinematic_) {
+    force_before_.resize(state.pos.size());
+    compute_forces(model, state.pos, state.vel, state.external_force, inputs, force_before_);
+  }
 
   out.step = trocar::step(model, state, inputs, settings, workspace);
   if (check(model, good_, state, inputs, settings, out.step, out)) {
@@ -172,10 +177,12 @@ GuardReport StepGuard::step(const TissueModel& model, TissueState& state, const 
   ++failures_;
   out.cause = first_cause;
   out.action = GuardAction::kRejected;
+  out.step.flags |= kStepGuardRejected;
   if (failures_ >= settings_.freeze_after_failures) {
     frozen_ = true;
     out.action = GuardAction::kFrozen;
     out.frozen = true;
+    out.step.flags |= kStepFrozen;
   }
   events_.push_back({state.time, out.action, first_cause});
   return out;

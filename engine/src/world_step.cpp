@@ -185,14 +185,10 @@ WorldStepReport World::step(double dt) {
       if (t.use_guard) {
         if (!t.guard) t.guard.emplace(t.model, t.guard_settings);
         const GuardReport g = t.guard->step(t.model, t.state, inputs, settings, t.workspace);
+        // the guard flags rejected steps and frozen tissues itself, so the haptic model fades out
         r = g.step;
-        // a retried step is valid; a rejected one or a frozen tissue must not drive the device
-        if (g.action == GuardAction::kRetriedSubsteps || g.action == GuardAction::kRetriedImplicit)
-          r.flags &= ~static_cast<std::uint32_t>(kStepNonFinite);
-        if (g.action == GuardAction::kRejected) r.flags |= kStepGuardRejected;
-        if (g.action == GuardAction::kFrozen) r.flags |= kStepFrozen;
         for (const GuardEvent& e : t.guard->events()) {
-          w.ev_guard.push_back({w.tissue_id(static_cast<std::int32_t>(ti)), e.action, e.cause, w.time + s * h});
+          w.ev_guard.push_back({w.tissue_id(static_cast<std::int32_t>(ti)), e.action, e.cause, e.time});
           ++w.counts.guard;
         }
         t.guard->clear_events();

@@ -103,6 +103,7 @@ TEST_CASE("guard rolls back a step that produced NaN and retries it") {
   const GuardReport r = guard.step(model, state, in, settings, ws);
   CHECK((r.cause & kGuardNonFinite) != 0);
   CHECK(r.action == GuardAction::kRejected);
+  CHECK((r.step.flags & kStepGuardRejected) != 0);  // hosts (the world, the haptic model) see it
   CHECK(state_is_finite(state));
   REQUIRE(guard.events().size() == 1);
   CHECK(guard.events()[0].action == GuardAction::kRejected);
@@ -110,6 +111,8 @@ TEST_CASE("guard rolls back a step that produced NaN and retries it") {
   guard.step(model, state, in, settings, ws);
   const GuardReport r3 = guard.step(model, state, in, settings, ws);
   CHECK(r3.action == GuardAction::kFrozen);
+  CHECK((r3.step.flags & kStepFrozen) != 0);
+  CHECK((guard.step(model, state, in, settings, ws).step.flags & kStepFrozen) != 0);  // while frozen
   CHECK(guard.frozen());
   CHECK(state_is_finite(state));
   // once the host removes the cause and resets, stepping resumes normally
@@ -117,6 +120,7 @@ TEST_CASE("guard rolls back a step that produced NaN and retries it") {
   guard.reset();
   const GuardReport r4 = guard.step(model, state, in, settings, ws);
   CHECK(r4.action == GuardAction::kNone);
+  CHECK(r4.step.flags == kStepOk);
 }
 
 TEST_CASE("guard catches an explicit blow-up that the unguarded run suffers") {

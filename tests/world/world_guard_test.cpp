@@ -13,7 +13,6 @@ namespace {
 // A stiff block whose explicit limit is well below the world's 1 ms step with one substep.
 WorldDef stiff_block_world(bool guarded) {
   TissueModel block = test::pinned_block(5, 3, 0.01, 0.0, 2e3, 1e-3);
-  block.node_rest_pos.back().z += 0.0;
   WorldDef def;
   TissueDef td = test::tissue_def("block", std::move(block), 1);
   td.guard = guarded;

@@ -47,7 +47,8 @@ enum GuardCause : std::uint32_t {
 };
 
 struct GuardReport {
-  StepReport step;              // report of the step that was kept
+  StepReport step;              // report of the step that was kept; a rejected step adds
+                                // kStepGuardRejected, a frozen tissue kStepFrozen to its flags
   GuardAction action = GuardAction::kNone;
   std::uint32_t cause = kGuardOk;  // what failed on the first attempt
   double energy_before = 0.0;   // J
@@ -88,6 +89,7 @@ class StepGuard {
   double dt_stable_ = 0.0;  // s, explicit stable step at rest (with damping); above it: strict check
   TissueState good_;       // last good state (rollback target)
   std::vector<Vec3> force_before_;  // (n) N, forces at the start of the step (for driver work)
+  bool has_kinematic_ = false;      // only driven nodes need force_before_ (one spring pass a step)
   bool frozen_ = false;
   int failures_ = 0;
   std::vector<GuardEvent> events_;
