@@ -50,15 +50,14 @@ TEST_CASE("stress: explicit integrators above their limit are rescued by the gua
   }
 }
 
-TEST_CASE("every registered stress case has a test above") {
+TEST_CASE("every MSD case tested above is registered with trocar stress") {
+  // cases from other files (FEM, instruments, haptics) are tested in tests/stability2
   const std::vector<std::string> tested = {"stiff-implicit", "compress-10pct", "stretch-300pct",
                                            "sheet-fold", "coincident-nodes", "mass-ratio-1e4",
                                            "pinned-and-driven", "long-run-1e6", "explicit-over-limit"};
-  for (const StressCase& c : stress_cases()) {
-    bool found = false;
-    for (const auto& t : tested) found = found || t == c.name;
-    // cases from other files (FEM, instruments, haptics) are tested where they are defined
-    (void)found;
+  for (const auto& t : tested) {
+    INFO(t);
+    CHECK(find_stress_case(t) != nullptr);
   }
   CHECK(stress_cases().size() >= tested.size());
 }
