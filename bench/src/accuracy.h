@@ -19,6 +19,11 @@ enum class ErrorNorm {
   kRelativeL2,   ///< ||m - r||_2 / ||r||_2 (force-depth curves)
 };
 
+using Stage = std::vector<std::pair<std::int32_t, Vec3>>;  // kinematic nodes and their positions
+using ObserveFn =
+    std::function<void(std::size_t stage, const std::vector<Vec3>& pos,
+                       const std::vector<Vec3>& node_force, std::vector<double>* out)>;
+
 /// A static problem on a tet mesh, identical for every model: the same nodes, the same nodal
 /// forces (tractions are lumped to nodes once, by the FEM's consistent rule), the same supports.
 struct Problem {
@@ -31,15 +36,25 @@ struct Problem {
   std::vector<Vec3> load;  // (nnode) N
   /// Load stages of prescribed nodes (indentation): for every stage, the kinematic nodes and their
   /// positions. Empty = one stage without kinematic nodes.
-  std::vector<std::vector<std::pair<std::int32_t, Vec3>>> stages;
+  std::vector<Stage> stages;
   /// Observables of one stage from the equilibrium positions and the node forces (on fixed nodes:
-  /// the force the body exerts on the support), appended to the run's measured vector.
-  std::function<void(std::size_t stage, const std::vector<Vec3>& pos, const std::vector<Vec3>& node_force,
-                     std::vector<double>* out)> observe;
+  /// the force the body exerts on the support), appended to the run's measured vector. Node ids
+  /// are corner ids of `mesh`, which T10 models keep.
+  ObserveFn observe;
   std::vector<double> reference;  // filled by the case (analytic) or by the finest FEM
   ErrorNorm norm = ErrorNorm::kMaxRelative;
   std::string quantity;           // what observe() measures, with units
   std::string reference_name;     // "Timoshenko", "fem-linear finest", ...
+
+  // ---- fem-quadratic runs: T10 on the same corner mesh (mid-edge nodes appended after them) ----
+  FemQuadraticOptions quadratic_options;  // boundary mid-edge placement (torsion: on the circle)
+  /// Consistent nodal load of the case's traction on a T10 model (integrated over the 6-node
+  /// faces with the exact traction field); empty = no load.
+  std::function<std::vector<Vec3>(const FemModel& t10)> quadratic_load;
+  /// Stages and observer on a T10 model (indentation: the sticking rule applied to every top node,
+  /// corners and mid-edge nodes); empty = `stages` and `observe` as they are.
+  std::function<void(const FemModel& t10, std::vector<Stage>* stages, ObserveFn* observe)>
+      quadratic_contact;
 };
 
 struct RunRecord {
@@ -69,8 +84,11 @@ struct RunOptions {
   int bullet_max_steps = 8000;  // settle limit of the Bullet runs (1 ms steps)
 };
 
-/// FEM runs: one record for fem-linear or fem-corotational with implicit Euler.
-RunRecord run_fem(const Problem& p, FemFormulation f, const RunOptions& o);
+/// FEM runs: one record for fem-linear or fem-corotational with implicit Euler; with
+/// FemElementOrder::kQuadratic on the T10 model of the mesh (fem-quadratic,
+/// fem-corotational-quadratic).
+RunRecord run_fem(const Problem& p, FemFormulation f, const RunOptions& o,
+                  FemElementOrder order = FemElementOrder::kLinear);
 /// MSD runs on the tet edges, one record per integrator (implicit Euler; symplectic Euler with the
 /// substeps its stability needs). scheme: "naive" -> msd-naive, "wang-ch7" -> msd-thesis.
 std::vector<RunRecord> run_msd(const Problem& p, bool thesis, const RunOptions& o);
@@ -83,7 +101,7 @@ std::vector<RunRecord> run_bullet_plate(double reference, const RunOptions& o);
 Problem cantilever_problem(int level);
 Problem tension_problem(int level);
 Problem torsion_problem(int level);
-/// Indentation: reference left empty (the caller fills it from the finest fem-linear run).
+/// Indentation: reference left empty (the caller fills it from a fine FEM run).
 Problem indentation_problem(int level);
 
 }  // namespace trocar::bench::accuracy

@@ -3,6 +3,7 @@
 // Material for all solid cases: soft tissue, E = 10 kPa, nu = 0.3, rho = 1000 kg/m^3. Loads are
 // small (strains ~0.1 %) so the linear-elastic references apply.
 #include <cmath>
+#include <functional>
 #include <memory>
 
 #include "accuracy.h"
@@ -49,6 +50,23 @@ std::vector<Vec3> traction_load(const TetMesh& mesh, const Material& mat, int ax
   return std::vector<Vec3>(mesh.nodes.size());
 }
 
+// The same traction on the 6-node faces of a T10 model, integrated with the exact field.
+template <typename Fn>
+std::function<std::vector<Vec3>(const FemModel&)> quadratic_traction(int axis, double v,
+                                                                     Fn traction) {
+  return [axis, v, traction](const FemModel& m) {
+    std::vector<Vec3> f(m.node_rest_pos.size());
+    for (const Triangle& t : m.surface_triangles) {
+      if (!near(m.node_rest_pos[t.v[0]][axis], v) || !near(m.node_rest_pos[t.v[1]][axis], v) ||
+          !near(m.node_rest_pos[t.v[2]][axis], v))
+        continue;
+      fem_add_face_load(
+          m, t, [&](const Vec3& x, const Vec3&) { return traction(x); }, f);
+    }
+    return f;
+  };
+}
+
 double mean_disp(const std::vector<Vec3>& pos, const TetMesh& m, const std::vector<std::int32_t>& ids, int axis) {
   double s = 0.0;
   for (std::int32_t i : ids) s += pos[i][axis] - m.nodes[i][axis];
@@ -67,6 +85,8 @@ Problem cantilever_problem(int n) {
   p.mesh = build_box_tets(L, b, h, 10 * n, n, n);
   p.pinned = nodes_where(p.mesh, 0, 0.0);
   p.load = traction_load(p.mesh, p.material, 0, L, [&](const Vec3&) { return Vec3(0, 0, -F / (b * h)); });
+  p.quadratic_load =
+      quadratic_traction(0, L, [=](const Vec3&) { return Vec3(0, 0, -F / (b * h)); });
   const auto tip = nodes_where(p.mesh, 0, L);
   auto mesh = std::make_shared<const TetMesh>(p.mesh);
   p.observe = [tip, mesh](std::size_t, const std::vector<Vec3>& pos, const std::vector<Vec3>&, std::vector<double>* out) {
@@ -90,6 +110,7 @@ Problem tension_problem(int n) {
   p.mesh = build_box_tets(L, W, W, 6 * n, 2 * n, 2 * n);
   p.pinned = nodes_where(p.mesh, 0, 0.0);
   p.load = traction_load(p.mesh, p.material, 0, L, [&](const Vec3&) { return Vec3(sigma, 0, 0); });
+  p.quadratic_load = quadratic_traction(0, L, [=](const Vec3&) { return Vec3(sigma, 0, 0); });
   // Saint-Venant region: axial strain between x = L/3 and 2L/3, width change at x = L/2.
   std::vector<std::int32_t> x1, x2, y0, y1;
   for (std::size_t i = 0; i < p.mesh.nodes.size(); ++i) {
@@ -126,6 +147,16 @@ Problem torsion_problem(int l) {
   p.mesh = build_cylinder_tets(R, L, l, 8 * l, 2 * l + 1);
   p.pinned = nodes_where(p.mesh, 2, 0.0);
   p.load = traction_load(p.mesh, p.material, 2, L, [&](const Vec3& c) { return Vec3(-c.y, c.x, 0.0) * (T / J); });
+  // T10: mantle mid-edge nodes on the true circle (curved isoparametric elements; straight ones
+  // would model the inscribed polygon, whose J is 1-5 % smaller at these resolutions)
+  p.quadratic_options.place_boundary_midnode = [R](const Vec3& mid, const Vec3& a, const Vec3& b) {
+    auto on_mantle = [R](const Vec3& q) { return std::abs(std::hypot(q.x, q.y) - R) < 1e-9 * R; };
+    if (!on_mantle(a) || !on_mantle(b)) return mid;
+    const double r = std::hypot(mid.x, mid.y);
+    return Vec3(mid.x * R / r, mid.y * R / r, mid.z);
+  };
+  p.quadratic_load =
+      quadratic_traction(2, L, [=](const Vec3& x) { return Vec3(-x.y, x.x, 0.0) * (T / J); });
   std::vector<std::int32_t> top;
   for (std::int32_t i : nodes_where(p.mesh, 2, L)) {
     if (p.mesh.nodes[i].x * p.mesh.nodes[i].x + p.mesh.nodes[i].y * p.mesh.nodes[i].y > 1e-14) top.push_back(i);
@@ -160,25 +191,38 @@ Problem indentation_problem(int n) {
   p.pinned = nodes_where(p.mesh, 2, 0.0);
   p.load.assign(p.mesh.nodes.size(), Vec3{});
   // Sticking contact: every top node under the sphere is moved down onto the
-  // sphere surface (x, y held). The same rule for every model and resolution.
-  std::vector<std::int32_t> contact_all;
-  for (double d : depths) {
-    std::vector<std::pair<std::int32_t, Vec3>> stage;
-    for (std::int32_t i : nodes_where(p.mesh, 2, H)) {
-      const Vec3 X = p.mesh.nodes[i];
-      const double r2 = (X.x - W / 2) * (X.x - W / 2) + (X.y - W / 2) * (X.y - W / 2);
-      if (r2 >= R * R) continue;
-      const double pen = d - (R - std::sqrt(R * R - r2));
-      if (pen > 0) stage.push_back({i, Vec3(X.x, X.y, H - pen)});
+  // sphere surface (x, y held). The same rule for every model and resolution; T10 models apply it
+  // to their mid-edge top nodes too.
+  auto sphere_stages = [=](const std::vector<Vec3>& nodes) {
+    std::vector<Stage> stages;
+    for (double d : depths) {
+      Stage stage;
+      for (std::size_t i = 0; i < nodes.size(); ++i) {
+        const Vec3 X = nodes[i];
+        if (!near(X.z, H)) continue;
+        const double r2 = (X.x - W / 2) * (X.x - W / 2) + (X.y - W / 2) * (X.y - W / 2);
+        if (r2 >= R * R) continue;
+        const double pen = d - (R - std::sqrt(R * R - r2));
+        if (pen > 0) stage.push_back({static_cast<std::int32_t>(i), Vec3(X.x, X.y, H - pen)});
+      }
+      stages.push_back(stage);
     }
-    p.stages.push_back(stage);
-  }
-  auto stages = p.stages;
-  p.observe = [stages](std::size_t k, const std::vector<Vec3>&, const std::vector<Vec3>& f,
-                       std::vector<double>* out) {
-    double F = 0.0;
-    for (const auto& [i, x] : stages[k]) F += f[i].z;  // the body pushes the nodes up: tool force
-    out->push_back(F);
+    return stages;
+  };
+  auto tool_force = [](std::vector<Stage> stages) -> ObserveFn {
+    return [stages](std::size_t k, const std::vector<Vec3>&, const std::vector<Vec3>& f,
+                    std::vector<double>* out) {
+      double F = 0.0;
+      for (const auto& [i, x] : stages[k]) F += f[i].z;  // the body pushes the nodes up: tool force
+      out->push_back(F);
+    };
+  };
+  p.stages = sphere_stages(p.mesh.nodes);
+  p.observe = tool_force(p.stages);
+  p.quadratic_contact = [sphere_stages, tool_force](const FemModel& m, std::vector<Stage>* stages,
+                                                    ObserveFn* observe) {
+    *stages = sphere_stages(m.node_rest_pos);
+    *observe = tool_force(*stages);
   };
   p.norm = ErrorNorm::kRelativeL2;
   p.quantity = "tool force N at depths 0.5/1.0/1.5/2.0 mm";

@@ -79,12 +79,20 @@ const char* norm_name(ErrorNorm n) {
   return n == ErrorNorm::kMaxRelative ? "max-relative" : "relative-L2";
 }
 
-RunRecord run_fem(const Problem& p, FemFormulation f, const RunOptions& o) {
+RunRecord run_fem(const Problem& p, FemFormulation f, const RunOptions& o, FemElementOrder order) {
   RunRecord r;
   fill_common(p, &r);
-  r.model = f == FemFormulation::kLinear ? "fem-linear" : "fem-corotational";
+  const bool quadratic = order == FemElementOrder::kQuadratic;
+  if (quadratic) {
+    r.model = f == FemFormulation::kLinear ? "fem-quadratic" : "fem-corotational-quadratic";
+  } else {
+    r.model = f == FemFormulation::kLinear ? "fem-linear" : "fem-corotational";
+  }
   r.integrator = "implicit-euler";
-  auto built = build_fem_model(p.mesh.nodes, p.mesh.tets, p.material, p.pinned, p.case_name);
+  auto built = quadratic
+                   ? build_fem_model_quadratic(p.mesh.nodes, p.mesh.tets, p.material, p.pinned,
+                                               p.case_name, p.quadratic_options)
+                   : build_fem_model(p.mesh.nodes, p.mesh.tets, p.material, p.pinned, p.case_name);
   if (!built) {
     r.ok = false;
     r.note = built.error().message();
@@ -92,8 +100,18 @@ RunRecord run_fem(const Problem& p, FemFormulation f, const RunOptions& o) {
   }
   FemModel model = std::move(built.value());
   r.elements = model.tet_count();
+  // T10: the problem's load, stages and observer rebuilt for the model's nodes
+  std::vector<Vec3> load = p.load;
+  std::vector<Stage> stages = p.stages;
+  ObserveFn observe = p.observe;
+  if (quadratic) {
+    r.nodes = model.node_count();
+    load =
+        p.quadratic_load ? p.quadratic_load(model) : std::vector<Vec3>(model.node_rest_pos.size());
+    if (p.quadratic_contact) p.quadratic_contact(model, &stages, &observe);
+  }
   FemState s = make_fem_rest_state(model);
-  s.external_force = p.load;
+  s.external_force = load;
   FemStaticSettings ss;
   ss.formulation = f;
   ss.relative_tolerance = 1e-8;
@@ -102,23 +120,24 @@ RunRecord run_fem(const Problem& p, FemFormulation f, const RunOptions& o) {
   ss.cg_tolerance = 1e-11;
   ss.max_cg_iterations = 40000;
   const auto t0 = Clock::now();
-  for (std::size_t k = 0; k < stage_count(p); ++k) {
-    if (!p.stages.empty()) {
-      for (const auto& [node, x] : p.stages[k]) {
+  const std::size_t nstage = stages.empty() ? 1 : stages.size();
+  for (std::size_t k = 0; k < nstage; ++k) {
+    if (!stages.empty()) {
+      for (const auto& [node, x] : stages[k]) {
         model.node_kind[node] = NodeKind::kKinematic;
         s.pos[node] = x;
       }
     }
     const FemStaticReport rep = fem_solve_static(model, s, {}, ss);
     if (!rep.converged) r.note = "static not converged (residual " + fmt_g(rep.relative_residual) + ")";
-    p.observe(k, s.pos, s.force, &r.measured);
+    observe(k, s.pos, s.force, &r.measured);
   }
   r.static_ms = ms_since(t0);
   // dynamic timing: the transient from rest under the same loads, dt = 1 ms
   FemState d = make_fem_rest_state(model);
-  d.external_force = p.load;
-  if (!p.stages.empty()) {
-    for (const auto& [node, x] : p.stages.back()) d.pos[node] = x;
+  d.external_force = load;
+  if (!stages.empty()) {
+    for (const auto& [node, x] : stages.back()) d.pos[node] = x;
   }
   FemWorkspace ws;
   FemStepSettings st;

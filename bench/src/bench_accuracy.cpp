@@ -5,6 +5,9 @@
 // log-log, one series per model, Pareto front, 1 ms budget line). docs/accuracy.md explains the
 // columns and holds one full run.
 //
+// Models: msd-naive, msd-thesis, fem-linear, fem-corotational (4-node tets), fem-quadratic and
+// fem-corotational-quadratic (10-node tets on the same corner mesh), bullet-softbody.
+//
 // Error: per case, relative to the reference (cantilever/torsion: analytic; tension: input E and
 // nu, max of the two relative errors; indentation: relative L2 norm of the force-depth curve
 // against fem-linear on a finer mesh; plate-corner: the Morley plate FEM of the validation case).
@@ -113,7 +116,7 @@ void plate_corner(const RunOptions& o, std::vector<RunRecord>* out) {
   const ValidationRow* pre = nullptr;
   const ValidationRow* nopre = nullptr;
   for (const ValidationRow& r : rows) {
-    if (r.scheme == "wang-ch6" && r.quantity.find("static, with preload") != std::string::npos) pre = &r;
+    if (r.scheme == "wang-ch6" && r.quantity.find("linearised MSD") != std::string::npos) pre = &r;
     if (r.scheme == "wang-ch6-no-preload") nopre = &r;
     if (r.scheme == "fem-morley") reference = r.reference;
   }
@@ -187,7 +190,8 @@ void plate_corner(const RunOptions& o, std::vector<RunRecord>* out) {
     }
     out->push_back(r);
   };
-  add(pre, "msd-thesis", "wang-ch6 with preload, from trocar validate plate-corner");
+  add(pre, "msd-thesis",
+      "wang-ch6 with preload, small-deflection answer, from trocar validate plate-corner");
   add(nopre, "msd-naive", "same springs with P = 0 (the validation's unpreloaded model)");
   for (RunRecord& r : accuracy::run_bullet_plate(reference, o)) out->push_back(r);
 }
@@ -362,18 +366,25 @@ int run_accuracy(const std::vector<std::string>& args) {
     Problem (*build)(int);
     std::vector<int> quick_levels, full_levels;
     bool bullet;
+    // 10-node runs stop here: a T10 mesh has ~7x the nodes of its corner mesh, and at these
+    // levels the analytic cases are already converged to 0.01-1 % (the rest is model error)
+    int max_quadratic_level;
   };
   const CaseDef defs[] = {
-      {"cantilever", &accuracy::cantilever_problem, {1, 2, 3}, {1, 2, 3, 4, 5, 6}, true},
-      {"tension", &accuracy::tension_problem, {1, 2, 3}, {1, 2, 3, 4, 5}, true},
-      {"torsion", &accuracy::torsion_problem, {1, 2, 3}, {1, 2, 3, 4, 5, 6}, false},
-      {"indentation", &accuracy::indentation_problem, {1, 2, 3}, {1, 2, 3, 4, 5, 6}, false},
+      {"cantilever", &accuracy::cantilever_problem, {1, 2, 3}, {1, 2, 3, 4, 5, 6}, true, 4},
+      {"tension", &accuracy::tension_problem, {1, 2, 3}, {1, 2, 3, 4, 5}, true, 3},
+      {"torsion", &accuracy::torsion_problem, {1, 2, 3}, {1, 2, 3, 4, 5, 6}, false, 4},
+      {"indentation", &accuracy::indentation_problem, {1, 2, 3}, {1, 2, 3, 4, 5, 6}, false, 3},
   };
   for (const CaseDef& d : defs) {
     std::printf("case %s\n", d.name);
     const std::vector<int>& levels = quick ? d.quick_levels : d.full_levels;
     std::vector<double> indentation_reference;
     if (std::string(d.name) == "indentation") {
+      // The reference stays fem-linear: on this case T10 is no better one. The force-depth curve is
+      // dominated by which top nodes the sticking rule captures, and that set changes with every
+      // mesh, so neither element order converges monotonically (fem-linear L2/4/6/8 and
+      // fem-quadratic L1..5 both scatter by ~15 % at 2 mm depth).
       const int ref_level = levels.back() + (quick ? 1 : 2);
       Problem ref = d.build(ref_level);
       ref.reference = {1, 1, 1, 1};  // placeholder, replaced by the result itself
@@ -389,6 +400,10 @@ int run_accuracy(const std::vector<std::string>& args) {
       for (const RunRecord& r : accuracy::run_msd(p, true, opt)) keep(r);
       keep(accuracy::run_fem(p, FemFormulation::kLinear, opt));
       keep(accuracy::run_fem(p, FemFormulation::kCorotational, opt));
+      if (level <= d.max_quadratic_level) {
+        keep(accuracy::run_fem(p, FemFormulation::kLinear, opt, FemElementOrder::kQuadratic));
+        keep(accuracy::run_fem(p, FemFormulation::kCorotational, opt, FemElementOrder::kQuadratic));
+      }
       if (d.bullet) keep(accuracy::run_bullet(p, opt));
     }
   }

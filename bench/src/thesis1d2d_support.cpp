@@ -140,11 +140,13 @@ std::vector<double> transverse_linear_solve(const TissueModel& model,
   Eigen::VectorXd f(nf);
   for (std::int32_t i = 0; i < n; ++i)
     if (index[static_cast<size_t>(i)] >= 0) f[index[static_cast<size_t>(i)]] = fz[static_cast<size_t>(i)];
-  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
-  lu.compute(k);
-  if (lu.info() != Eigen::Success) return {};
-  const Eigen::VectorXd w = lu.solve(f);
-  if (lu.info() != Eigen::Success || !w.allFinite()) return {};
+  // LDL^T rather than LU: a stable network needs K positive definite, and the pivots say whether
+  // it is (an indefinite K would buckle the flat sheet in a dynamic run).
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
+  ldlt.compute(k);
+  if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 0.0)) return {};
+  const Eigen::VectorXd w = ldlt.solve(f);
+  if (ldlt.info() != Eigen::Success || !w.allFinite()) return {};
   std::vector<double> out(static_cast<size_t>(n), 0.0);
   for (std::int32_t i = 0; i < n; ++i)
     if (index[static_cast<size_t>(i)] >= 0) out[static_cast<size_t>(i)] = w[index[static_cast<size_t>(i)]];

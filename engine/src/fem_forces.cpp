@@ -1,4 +1,4 @@
-// Elastic forces, energy and element rotations of the tetrahedral FEM.
+// Elastic forces, energy and element rotations of the tetrahedral FEM (4- and 10-node tets).
 #include <Eigen/Dense>
 #include <cmath>
 
@@ -10,6 +10,16 @@ namespace fem_detail {
 
 Eigen::Matrix3d deformation_gradient(const FemModel& m, std::size_t e, std::span<const Vec3> pos) {
   Eigen::Matrix3d F = Eigen::Matrix3d::Zero();
+  if (m.element_order == FemElementOrder::kQuadratic) {
+    // F = sum_i x_i (grad N_i)^T at the element centroid (rest gradients precomputed)
+    const auto& g = m.tet10_centroid_grad[e];
+    for (int i = 0; i < 10; ++i) {
+      const Vec3& x = pos[m.tet10[e][i]];
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) F(a, b) += x[a] * g[i][b];
+    }
+    return F;
+  }
   const auto& g = m.tet_grad[e];
   for (int i = 0; i < 4; ++i) {
     const Vec3& x = pos[m.tets[e].v[i]];
@@ -44,26 +54,36 @@ void element_rotations(const FemModel& m, FemFormulation f, std::span<const Vec3
   }
 }
 
+namespace {
+template <int N>
+void accumulate_forces_n(const FemModel& m, const std::vector<Eigen::Matrix3d>& rot,
+                         std::span<const Vec3> pos, std::span<Vec3> force) {
+  constexpr int D = 3 * N;
+  for (std::size_t e = 0; e < m.tets.size(); ++e) {
+    const std::int32_t* t = element_nodes(m, e);
+    const Eigen::Matrix3d& R = rot[e];
+    Eigen::Matrix<double, D, 1> u;
+    for (int i = 0; i < N; ++i) {
+      const Vec3& x = pos[t[i]];
+      const Vec3& X = m.node_rest_pos[t[i]];
+      const Eigen::Vector3d ux = R.transpose() * Eigen::Vector3d(x.x, x.y, x.z);
+      u.template segment<3>(3 * i) = ux - Eigen::Vector3d(X.x, X.y, X.z);
+    }
+    const Eigen::Map<const Eigen::Matrix<double, D, D>> K(element_stiffness<N>(m, e));
+    const Eigen::Matrix<double, D, 1> fl = K * u;
+    for (int i = 0; i < N; ++i) {
+      const Eigen::Vector3d fi = -(R * fl.template segment<3>(3 * i));
+      force[t[i]] += Vec3(fi.x(), fi.y(), fi.z());
+    }
+  }
+}
+}  // namespace
+
 // Element force f_e = -R K (R^T x - X), accumulated.
 void accumulate_forces(const FemModel& m, const std::vector<Eigen::Matrix3d>& rot,
                        std::span<const Vec3> pos, std::span<Vec3> force) {
-  for (std::size_t e = 0; e < m.tets.size(); ++e) {
-    const auto& t = m.tets[e];
-    const Eigen::Matrix3d& R = rot[e];
-    Eigen::Matrix<double, 12, 1> u;
-    for (int i = 0; i < 4; ++i) {
-      const Vec3& x = pos[t.v[i]];
-      const Vec3& X = m.node_rest_pos[t.v[i]];
-      const Eigen::Vector3d ux = R.transpose() * Eigen::Vector3d(x.x, x.y, x.z);
-      u.segment<3>(3 * i) = ux - Eigen::Vector3d(X.x, X.y, X.z);
-    }
-    const Eigen::Map<const Eigen::Matrix<double, 12, 12>> K(m.tet_stiffness[e].data());
-    const Eigen::Matrix<double, 12, 1> fl = K * u;
-    for (int i = 0; i < 4; ++i) {
-      const Eigen::Vector3d fi = -(R * fl.segment<3>(3 * i));
-      force[t.v[i]] += Vec3(fi.x(), fi.y(), fi.z());
-    }
-  }
+  with_element_size(m,
+                    [&](auto n) { accumulate_forces_n<decltype(n)::value>(m, rot, pos, force); });
 }
 
 }  // namespace fem_detail
@@ -76,29 +96,46 @@ void fem_elastic_forces(const FemModel& model, FemFormulation formulation,
   fem_detail::accumulate_forces(model, rot, pos, force);
 }
 
-double fem_strain_energy(const FemModel& model, FemFormulation formulation,
-                         std::span<const Vec3> pos) {
+namespace {
+template <int N>
+double strain_energy_n(const FemModel& model, FemFormulation formulation,
+                       std::span<const Vec3> pos) {
+  constexpr int D = 3 * N;
   double energy = 0.0;
   for (std::size_t e = 0; e < model.tets.size(); ++e) {
     const Eigen::Matrix3d R = formulation == FemFormulation::kCorotational
                                   ? fem_detail::element_rotation(model, e, pos)
                                   : Eigen::Matrix3d::Identity();
-    Eigen::Matrix<double, 12, 1> u;
-    for (int i = 0; i < 4; ++i) {
-      const Vec3& x = pos[model.tets[e].v[i]];
-      const Vec3& X = model.node_rest_pos[model.tets[e].v[i]];
-      u.segment<3>(3 * i) = R.transpose() * Eigen::Vector3d(x.x, x.y, x.z) - Eigen::Vector3d(X.x, X.y, X.z);
+    const std::int32_t* t = fem_detail::element_nodes(model, e);
+    Eigen::Matrix<double, D, 1> u;
+    for (int i = 0; i < N; ++i) {
+      const Vec3& x = pos[t[i]];
+      const Vec3& X = model.node_rest_pos[t[i]];
+      u.template segment<3>(3 * i) =
+          R.transpose() * Eigen::Vector3d(x.x, x.y, x.z) - Eigen::Vector3d(X.x, X.y, X.z);
     }
-    const Eigen::Map<const Eigen::Matrix<double, 12, 12>> K(model.tet_stiffness[e].data());
+    const Eigen::Map<const Eigen::Matrix<double, D, D>> K(
+        fem_detail::element_stiffness<N>(model, e));
     energy += 0.5 * u.dot(K * u);
   }
   return energy;
 }
+}  // namespace
+
+double fem_strain_energy(const FemModel& model, FemFormulation formulation,
+                         std::span<const Vec3> pos) {
+  return fem_detail::with_element_size(
+      model, [&](auto n) { return strain_energy_n<decltype(n)::value>(model, formulation, pos); });
+}
 
 int fem_inverted_count(const FemModel& model, std::span<const Vec3> pos) {
   int n = 0;
+  const bool quadratic = model.element_order == FemElementOrder::kQuadratic;
   for (std::size_t e = 0; e < model.tets.size(); ++e) {
-    if (fem_detail::deformation_gradient(model, e, pos).determinant() <= 0.0) ++n;
+    if (quadratic ? fem_detail::t10_inverted(model, e, pos)
+                  : fem_detail::deformation_gradient(model, e, pos).determinant() <= 0.0) {
+      ++n;
+    }
   }
   return n;
 }

@@ -1,4 +1,5 @@
-// FemModel construction: element orientation, rest gradients, element stiffness, lumped mass; loads.
+// FemModel construction (linear 4-node tets): element orientation, rest gradients, element
+// stiffness, lumped mass; loads (both orders). The 10-node builder is in fem_quadratic.cpp.
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -158,6 +159,16 @@ std::vector<Vec3> fem_load_vector(const FemModel& model, const FemLoads& loads) 
   for (const FemPointLoad& p : loads.point_loads) {
     if (p.node >= 0 && p.node < nn) f[p.node] += p.force;
   }
+  if (model.element_order == FemElementOrder::kQuadratic) {
+    // 6-node faces: consistent integration over the (possibly curved) face
+    for (const FemFaceTraction& t : loads.tractions) {
+      const Vec3 tr = t.traction;
+      const double p = t.pressure;
+      fem_add_face_load(
+          model, t.face, [tr, p](const Vec3&, const Vec3& n) { return tr - n * p; }, f);
+    }
+    return f;
+  }
   for (const FemFaceTraction& t : loads.tractions) {
     const auto& v = t.face.v;
     if (v[0] < 0 || v[1] < 0 || v[2] < 0 || v[0] >= nn || v[1] >= nn || v[2] >= nn) continue;
@@ -172,10 +183,15 @@ std::vector<Vec3> fem_load_vector(const FemModel& model, const FemLoads& loads) 
 
 std::size_t fem_model_bytes(const FemModel& m) {
   return m.node_rest_pos.capacity() * sizeof(Vec3) + m.node_mass.capacity() * sizeof(double) +
-         m.node_kind.capacity() + m.node_fixed_axes.capacity() + m.tets.capacity() * sizeof(Tetrahedron) +
+         m.node_kind.capacity() + m.node_fixed_axes.capacity() +
+         m.tets.capacity() * sizeof(Tetrahedron) +
          m.surface_triangles.capacity() * sizeof(Triangle) +
          m.tet_volume.capacity() * sizeof(double) + m.tet_grad.capacity() * sizeof(m.tet_grad[0]) +
-         m.tet_stiffness.capacity() * sizeof(m.tet_stiffness[0]);
+         m.tet_stiffness.capacity() * sizeof(m.tet_stiffness[0]) +
+         m.tet10.capacity() * sizeof(m.tet10[0]) +
+         m.tet10_stiffness.capacity() * sizeof(m.tet10_stiffness[0]) +
+         m.tet10_centroid_grad.capacity() * sizeof(m.tet10_centroid_grad[0]) +
+         m.edge_nodes.capacity() * sizeof(FemEdgeNode);
 }
 
 // ---- structured meshes ----

@@ -23,8 +23,9 @@ using SpMat = Eigen::SparseMatrix<double>;
 struct FemWorkspace::Impl {
   const FemModel* model = nullptr;   // pattern built for this model
   std::size_t tet_count = 0;
+  int element_nodes = 0;                     // 4 or 10: the pattern's element order
   SpMat A;                                   // 3n x 3n, both triangles stored
-  std::vector<std::array<int, 144>> offset;  // per tet: index into A.valuePtr() of entry (r, c)
+  std::vector<int> offset;  // per tet, (3N)^2 entries: index into A.valuePtr() of entry (r, c)
   std::vector<Eigen::Matrix3d> rot;
   std::vector<Vec3> tmp, tmp2, load;
   Eigen::VectorXd rhs, sol;
@@ -36,41 +37,17 @@ struct FemWorkspace::Impl {
   LinearSolver linear_solver = LinearSolver::kSparseCholesky;
 
   void prepare(const FemModel& m) {
-    if (model == &m && tet_count == m.tets.size() && A.rows() == 3 * m.node_count()) return;
+    if (model == &m && tet_count == m.tets.size() && A.rows() == 3 * m.node_count() &&
+        element_nodes == m.element_node_count()) {
+      return;
+    }
     model = &m;
     tet_count = m.tets.size();
+    element_nodes = m.element_node_count();
     pattern_analyzed = false;
     linear_factor_valid = false;
+    fem_detail::with_element_size(m, [&](auto nn) { build_pattern<decltype(nn)::value>(m); });
     const int n = 3 * m.node_count();
-    std::vector<Eigen::Triplet<double>> trip;
-    trip.reserve(m.tets.size() * 144 + static_cast<std::size_t>(n));
-    for (int d = 0; d < n; ++d) trip.emplace_back(d, d, 0.0);
-    for (const Tetrahedron& t : m.tets)
-      for (int i = 0; i < 4; ++i)
-        for (int j = 0; j < 4; ++j)
-          for (int a = 0; a < 3; ++a)
-            for (int b = 0; b < 3; ++b) trip.emplace_back(3 * t.v[i] + a, 3 * t.v[j] + b, 0.0);
-    A.resize(n, n);
-    A.setFromTriplets(trip.begin(), trip.end());
-    A.makeCompressed();
-    offset.resize(m.tets.size());
-    const int* outer = A.outerIndexPtr();
-    const int* inner = A.innerIndexPtr();
-    for (std::size_t e = 0; e < m.tets.size(); ++e) {
-      const Tetrahedron& t = m.tets[e];
-      for (int j = 0; j < 4; ++j)
-        for (int b = 0; b < 3; ++b) {
-          const int c = 3 * t.v[j] + b;
-          for (int i = 0; i < 4; ++i)
-            for (int a = 0; a < 3; ++a) {
-              const int r = 3 * t.v[i] + a;
-              const int* lo = inner + outer[c];
-              const int* hi = inner + outer[c + 1];
-              const int* it = std::lower_bound(lo, hi, r);
-              offset[e][(3 * j + b) * 12 + (3 * i + a)] = static_cast<int>(it - inner);
-            }
-        }
-    }
     tmp.assign(static_cast<std::size_t>(m.node_count()), Vec3{});
     tmp2 = tmp;
     load = tmp;
@@ -78,24 +55,71 @@ struct FemWorkspace::Impl {
     sol.setZero(n);
   }
 
+  template <int N>
+  void build_pattern(const FemModel& m) {
+    constexpr int D = 3 * N;
+    const int n = 3 * m.node_count();
+    std::vector<Eigen::Triplet<double>> trip;
+    trip.reserve(m.tets.size() * D * D + static_cast<std::size_t>(n));
+    for (int d = 0; d < n; ++d) trip.emplace_back(d, d, 0.0);
+    for (std::size_t e = 0; e < m.tets.size(); ++e) {
+      const std::int32_t* t = fem_detail::element_nodes(m, e);
+      for (int i = 0; i < N; ++i)
+        for (int j = 0; j < N; ++j)
+          for (int a = 0; a < 3; ++a)
+            for (int b = 0; b < 3; ++b) trip.emplace_back(3 * t[i] + a, 3 * t[j] + b, 0.0);
+    }
+    A.resize(n, n);
+    A.setFromTriplets(trip.begin(), trip.end());
+    A.makeCompressed();
+    offset.assign(m.tets.size() * D * D, 0);
+    const int* outer = A.outerIndexPtr();
+    const int* inner = A.innerIndexPtr();
+    for (std::size_t e = 0; e < m.tets.size(); ++e) {
+      const std::int32_t* t = fem_detail::element_nodes(m, e);
+      int* off = offset.data() + e * D * D;
+      for (int j = 0; j < N; ++j)
+        for (int b = 0; b < 3; ++b) {
+          const int c = 3 * t[j] + b;
+          for (int i = 0; i < N; ++i)
+            for (int a = 0; a < 3; ++a) {
+              const int r = 3 * t[i] + a;
+              const int* lo = inner + outer[c];
+              const int* hi = inner + outer[c + 1];
+              const int* it = std::lower_bound(lo, hi, r);
+              off[(3 * j + b) * D + (3 * i + a)] = static_cast<int>(it - inner);
+            }
+        }
+    }
+  }
+
   // A = cm * M + ck * sum R K R^T
   void assemble(const FemModel& m, double cm, double ck) {
     double* val = A.valuePtr();
     std::fill(val, val + A.nonZeros(), 0.0);
-    for (std::size_t e = 0; e < m.tets.size(); ++e) {
-      const Eigen::Map<const Eigen::Matrix<double, 12, 12>> K(m.tet_stiffness[e].data());
-      // block-wise R K_ij R^T: 16 pairs of 3x3 products instead of two dense 12x12 products
-      Eigen::Matrix<double, 12, 12> Ke;
-      const Eigen::Matrix3d& R = rot[e];
-      for (int j = 0; j < 4; ++j)
-        for (int i = 0; i < 4; ++i)
-          Ke.block<3, 3>(3 * i, 3 * j).noalias() = ck * (R * K.block<3, 3>(3 * i, 3 * j) * R.transpose());
-      const auto& off = offset[e];
-      for (int k = 0; k < 144; ++k) val[off[k]] += Ke.data()[k];
-    }
+    fem_detail::with_element_size(m,
+                                  [&](auto nn) { assemble_elements<decltype(nn)::value>(m, ck); });
     if (cm != 0.0) {
       for (int i = 0; i < m.node_count(); ++i)
         for (int a = 0; a < 3; ++a) A.coeffRef(3 * i + a, 3 * i + a) += cm * m.node_mass[i];
+    }
+  }
+
+  template <int N>
+  void assemble_elements(const FemModel& m, double ck) {
+    constexpr int D = 3 * N;
+    double* val = A.valuePtr();
+    Eigen::Matrix<double, D, D> Ke;
+    for (std::size_t e = 0; e < m.tets.size(); ++e) {
+      const Eigen::Map<const Eigen::Matrix<double, D, D>> K(fem_detail::element_stiffness<N>(m, e));
+      // block-wise R K_ij R^T: N^2 pairs of 3x3 products instead of two dense 3N x 3N products
+      const Eigen::Matrix3d& R = rot[e];
+      for (int j = 0; j < N; ++j)
+        for (int i = 0; i < N; ++i)
+          Ke.template block<3, 3>(3 * i, 3 * j).noalias() =
+              ck * (R * K.template block<3, 3>(3 * i, 3 * j) * R.transpose());
+      const int* off = offset.data() + e * D * D;
+      for (int k = 0; k < D * D; ++k) val[off[k]] += Ke.data()[k];
     }
   }
 
@@ -159,6 +183,48 @@ double fixed_norm(const FemModel& m, const std::vector<Vec3>& f) {
   return std::sqrt(s);
 }
 
+// rhs += sum_e R K X_e (the rest-shape term of f = -R K (R^T x - X))
+template <int N>
+void add_rest_term(const FemModel& model, const std::vector<Eigen::Matrix3d>& rot,
+                   Eigen::VectorXd* rhs) {
+  constexpr int D = 3 * N;
+  for (std::size_t e = 0; e < model.tets.size(); ++e) {
+    const std::int32_t* t = fem_detail::element_nodes(model, e);
+    const Eigen::Map<const Eigen::Matrix<double, D, D>> K(
+        fem_detail::element_stiffness<N>(model, e));
+    Eigen::Matrix<double, D, 1> X;
+    for (int i = 0; i < N; ++i) {
+      const Vec3& p = model.node_rest_pos[t[i]];
+      X.template segment<3>(3 * i) << p.x, p.y, p.z;
+    }
+    const Eigen::Matrix<double, D, 1> kx = K * X;
+    for (int i = 0; i < N; ++i)
+      rhs->template segment<3>(3 * t[i]) += rot[e] * kx.template segment<3>(3 * i);
+  }
+}
+
+// out += R K R^T v per element (the warped stiffness times the velocity field)
+template <int N>
+void add_warped_kv(const FemModel& model, const std::vector<Eigen::Matrix3d>& rot,
+                   const std::vector<Vec3>& vel, std::vector<Vec3>* out) {
+  constexpr int D = 3 * N;
+  for (std::size_t e = 0; e < model.tets.size(); ++e) {
+    const std::int32_t* t = fem_detail::element_nodes(model, e);
+    const Eigen::Map<const Eigen::Matrix<double, D, D>> K(
+        fem_detail::element_stiffness<N>(model, e));
+    Eigen::Matrix<double, D, 1> v;
+    for (int i = 0; i < N; ++i) {
+      const Vec3& vi = vel[t[i]];
+      v.template segment<3>(3 * i) = rot[e].transpose() * Eigen::Vector3d(vi.x, vi.y, vi.z);
+    }
+    const Eigen::Matrix<double, D, 1> kv = K * v;
+    for (int i = 0; i < N; ++i) {
+      const Eigen::Vector3d r = rot[e] * kv.template segment<3>(3 * i);
+      (*out)[t[i]] += Vec3(r.x(), r.y(), r.z());
+    }
+  }
+}
+
 }  // namespace
 
 FemStaticReport fem_solve_static(const FemModel& model, FemState& state, const FemLoads& loads,
@@ -184,16 +250,8 @@ FemStaticReport fem_solve_static(const FemModel& model, FemState& state, const F
     // rhs = f_ext + sum R K X_e
     for (int i = 0; i < nn; ++i)
       for (int a = 0; a < 3; ++a) w.rhs[3 * i + a] = w.load[i][a];
-    for (std::size_t e = 0; e < model.tets.size(); ++e) {
-      const Eigen::Map<const Eigen::Matrix<double, 12, 12>> K(model.tet_stiffness[e].data());
-      Eigen::Matrix<double, 12, 1> X;
-      for (int i = 0; i < 4; ++i) {
-        const Vec3& p = model.node_rest_pos[model.tets[e].v[i]];
-        X.segment<3>(3 * i) << p.x, p.y, p.z;
-      }
-      const Eigen::Matrix<double, 12, 1> kx = K * X;
-      for (int i = 0; i < 4; ++i) w.rhs.segment<3>(3 * model.tets[e].v[i]) += w.rot[e] * kx.segment<3>(3 * i);
-    }
+    fem_detail::with_element_size(
+        model, [&](auto n) { add_rest_term<decltype(n)::value>(model, w.rot, &w.rhs); });
     w.apply_dirichlet(model, &state.pos);
     for (int i = 0; i < nn; ++i) w.sol.segment<3>(3 * i) << state.pos[i].x, state.pos[i].y, state.pos[i].z;
     int cg_it = 0;
@@ -248,19 +306,8 @@ StepReport fem_step(const FemModel& model, FemState& state, const FemLoads& load
   // K v (warped), into tmp: K v = -(forces of displacement field v about zero rest) computed as
   // R K R^T v per element.
   for (Vec3& t : w.tmp) t = Vec3{};
-  for (std::size_t e = 0; e < model.tets.size(); ++e) {
-    const Eigen::Map<const Eigen::Matrix<double, 12, 12>> K(model.tet_stiffness[e].data());
-    Eigen::Matrix<double, 12, 1> v;
-    for (int i = 0; i < 4; ++i) {
-      const Vec3& vi = state.vel[model.tets[e].v[i]];
-      v.segment<3>(3 * i) = w.rot[e].transpose() * Eigen::Vector3d(vi.x, vi.y, vi.z);
-    }
-    const Eigen::Matrix<double, 12, 1> kv = K * v;
-    for (int i = 0; i < 4; ++i) {
-      const Eigen::Vector3d r = w.rot[e] * kv.segment<3>(3 * i);
-      w.tmp[model.tets[e].v[i]] += Vec3(r.x(), r.y(), r.z());
-    }
-  }
+  fem_detail::with_element_size(
+      model, [&](auto n) { add_warped_kv<decltype(n)::value>(model, w.rot, state.vel, &w.tmp); });
   // rhs = dt (f - alpha M v - beta K v - dt K v)
   for (int i = 0; i < nn; ++i) {
     const Vec3 r = (state.force[i] - state.vel[i] * (al * model.node_mass[i]) - w.tmp[i] * (be + dt)) * dt;

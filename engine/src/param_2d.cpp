@@ -281,6 +281,21 @@ Result<ParameterizationReport> parameterize_2d(TissueModel& model, const Materia
     rep.warnings.push_back(os.str());
   }
   rep.rest_imbalance = detail::max_free_imbalance(model);
+  bool preloaded = false;
+  for (double p : model.spring_preload) preloaded |= p != 0.0;
+  if (preloaded) {
+    rep.transverse_negative_modes = transverse_negative_modes(model);
+    if (rep.transverse_negative_modes > 0) {
+      std::ostringstream os;
+      os << rep.scheme << ": the flat preloaded sheet has " << rep.transverse_negative_modes
+         << " unstable out-of-plane mode(s) (local buckling where compressed flexion springs "
+            "outweigh the tensioned ones)";
+      if (scheme == Scheme::kWangCh6)
+        os << "; other preload weights (ParameterizationOptions::prestress_weight, "
+              "isotropy_weight) or a smoother mesh usually remove them";
+      rep.warnings.push_back(os.str());
+    }
+  }
   rep.solve_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return rep;

@@ -35,9 +35,16 @@
 namespace trocar::detail {
 
 namespace {
-// Row weights (multiplying non-dimensional residuals; squared in the objective).
-constexpr double kWeightPrestress = 3.0;   // (6.55)-(6.57)
-constexpr double kWeightIsotropy = 1.0;    // (6.60)-(6.63)
+// Row weights (multiplying non-dimensional residuals; squared in the objective). The prestress
+// and isotropy weights are options (ParameterizationOptions::prestress_weight, isotropy_weight);
+// the text gives none ("by adjusting the weights, we obtained satisfactory results"). The four
+// Sec. 6.4.1 plates' small-deflection response is very sensitive to them, and so is the
+// stability of the flat sheet: with the former defaults (prestress 3, isotropy 1) the corner
+// deflection was 63 % too soft, and on the 4x-refined plate the out-of-plane operator had 3
+// negative modes (local buckling). Sweeps (prestress 0.3-3 x isotropy 0.03-1 on the Gmsh plates
+// and on the same meshes refined 4x; `trocar validate --case plate-weight-sweep`) found a region
+// around prestress 1, isotropy 0.06 (the isotropy rows ~1/17 of the magnitude row) where all eight
+// meshes are stable and all four plates are within the paper's errors at both resolutions.
 constexpr double kWeightTikhonov = 1e-3;   // on P / Pref, keeps H definite on boundary stars
 constexpr double kWeightKIsotropy = 1.0;   // (6.75)-(6.78)
 constexpr double kWeightKPrior = 0.03;     // per spring, toward the node's uniform k
@@ -74,8 +81,9 @@ Result<int> solve_ch6_2d(TissueModel& model, const Material& material,
   trip.reserve(static_cast<size_t>(n) * 200);
   Eigen::VectorXd g = Eigen::VectorXd::Zero(ns);
   const double wmag = std::sqrt(std::max(options.bend_weight, 0.0));
-  const double wrow[8] = {kWeightPrestress, kWeightPrestress, kWeightPrestress, kWeightIsotropy,
-                          kWeightIsotropy,  kWeightIsotropy,  kWeightIsotropy,  wmag};
+  const double wp = std::max(options.prestress_weight, 0.0);
+  const double wi = std::max(options.isotropy_weight, 0.0);
+  const double wrow[8] = {wp, wp, wp, wi, wi, wi, wi, wmag};
   // farthest node from node 0 for the dropped torque row
   std::int32_t far = 1;
   {

@@ -73,6 +73,17 @@ Result<ParameterizationReport> parameterize(TissueModel& model, const Material& 
   if (auto v = validate_material(material); !v) return make_error(where, v.error().message());
   if (model.node_count() < 2 || model.spring_count() < 1)
     return make_error(where, "model has no springs to parameterize");
+  const struct {
+    const char* name;
+    double value;
+  } weights[] = {{"stretch_weight", options.stretch_weight},
+                 {"bend_weight", options.bend_weight},
+                 {"prestress_weight", options.prestress_weight},
+                 {"isotropy_weight", options.isotropy_weight}};
+  for (const auto& w : weights)
+    if (!std::isfinite(w.value) || w.value < 0.0)
+      return make_error(where, std::string("parameterization option ") + w.name + " = " +
+                                   std::to_string(w.value) + " must be finite and >= 0");
   model.conform_arrays();
   switch (model_dimension(model)) {
     case Dimension::k1D:

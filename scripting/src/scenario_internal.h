@@ -42,6 +42,7 @@ struct SceneContext {
   std::map<std::string, int> tissue_index;           // name -> index in world.tissues
   std::map<std::string, std::vector<std::int32_t>> region_nodes;  // rest node sets
   std::map<std::string, Vec3> ports;
+  std::vector<Problem>* warnings = nullptr;  // LoadResult::warnings
 };
 
 /// Loads assets/materials.lua (material "name" { ... } declarations).

@@ -277,6 +277,7 @@ LoadResult load_impl(const std::string& code, const std::string& chunk_name,
   ctx.data_root = s->data_root;
   ctx.scenario_dir = std::filesystem::path(locate_from).parent_path().generic_string();
   ctx.build_models = options.build_models;
+  ctx.warnings = &out.warnings;
   if (s->data_root.empty()) {
     out.problems.push_back({chunk_name, 0,
                             "cannot find the data folder (assets/materials.lua) above the scenario;"

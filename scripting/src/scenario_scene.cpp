@@ -398,6 +398,9 @@ void read_scene(lua_State* L, const std::vector<Decl>& decls, SceneContext& ctx,
       if (!rep.ok()) {
         r.problem(r.what() + ": " + rep.error().message());
       } else {
+        if (ctx.warnings)
+          for (const std::string& note : rep->warnings)
+            ctx.warnings->push_back({r.where().file, r.where().line, r.what() + ": " + note});
         for (double& k : model.spring_stiffness) k *= stiffness_scale;
         td.model = std::move(model);
       }

@@ -85,6 +85,7 @@ TEST_CASE("accuracy: the quick sweep writes complete, finite results", "[accurac
   double plate_msd_error = NAN;
   std::vector<std::string> models;
   std::map<std::string, std::set<std::string>> levels_per_case;
+  std::map<std::string, double> error_of;  // "case/model/level"
   while (std::getline(csv, line)) {
     const auto f = split_csv(line);
     REQUIRE(f.size() == header.size());
@@ -97,10 +98,12 @@ TEST_CASE("accuracy: the quick sweep writes complete, finite results", "[accurac
     CHECK(step >= 0.0);
     if (std::find(models.begin(), models.end(), f[c_model]) == models.end()) models.push_back(f[c_model]);
     levels_per_case[f[c_case] + "/" + f[c_model]].insert(f[c_levels]);
+    error_of[f[c_case] + "/" + f[c_model] + "/" + f[c_levels]] = err;
     if (f[c_case] == "plate-corner" && f[c_model] == "msd-thesis") plate_msd_error = err;
   }
   CHECK(rows > 30);
-  for (const char* m : {"msd-naive", "msd-thesis", "fem-linear", "fem-corotational", "bullet-softbody"}) {
+  for (const char* m : {"msd-naive", "msd-thesis", "fem-linear", "fem-corotational",
+                        "fem-quadratic", "fem-corotational-quadratic", "bullet-softbody"}) {
     INFO(m);
     CHECK(std::find(models.begin(), models.end(), m) != models.end());
   }
@@ -110,6 +113,17 @@ TEST_CASE("accuracy: the quick sweep writes complete, finite results", "[accurac
     CHECK(levels_per_case[key].size() >= 3);  // the full sweep has >= 4
   }
 
+  // 10-node tets reach the analytic answers within 1 % at quick level 3 (cantilever: 0.87 %, the
+  // Poisson restraint of the clamp at nu = 0.3; torsion: 0.008 %), where the 4-node tets are
+  // 32 % and 19 % off
+  for (const char* key :
+       {"cantilever/fem-quadratic/3", "torsion/fem-quadratic/3", "tension/fem-quadratic/3"}) {
+    INFO(key);
+    REQUIRE(error_of.count(key) == 1);
+    CHECK(error_of[key] < 0.01);
+  }
+  CHECK(error_of["torsion/fem-quadratic/3"] < 0.1 * error_of["torsion/fem-linear/3"]);
+
   // one code path: the error the study reports for the §6.4.1 corner load is the validation's
   const trocar::bench::ValidationCase* vc = trocar::bench::find_validation_case("plate-corner");
   REQUIRE(vc != nullptr);
@@ -117,7 +131,8 @@ TEST_CASE("accuracy: the quick sweep writes complete, finite results", "[accurac
   vc->run(vrows);
   double val_error = NAN;
   for (const auto& r : vrows)
-    if (r.scheme == "wang-ch6" && r.quantity.find("static, with preload") != std::string::npos) val_error = r.error;
+    if (r.scheme == "wang-ch6" && r.quantity.find("linearised MSD") != std::string::npos)
+      val_error = r.error;
   REQUIRE(std::isfinite(val_error));
   CHECK(plate_msd_error == Approx(val_error).epsilon(1e-5));  // CSV keeps 6 significant digits
 }

@@ -139,3 +139,26 @@ TEST_CASE("check: the drill and the tutorial are valid; trocar check exits 0 or 
   CHECK(WEXITSTATUS(rc) == 1);
   std::remove(bad_file.c_str());
 }
+
+TEST_CASE("check: parameterization warnings reach the author with file and line", "[lua][check]") {
+  // peritoneum asks for nu = 0.25; a 2D network is locked to 1/3: a warning, not a problem
+  LoadResult r = test::load(
+      "scenario { name = 'x' }\n"
+      "tissue 'sheet' { material = 'peritoneum', model = 'wang-ch5', equilateral = { cols = 5, rows = 4, spacing = 0.01, flexion = true } }\n"
+      "step 's' { instruction = 'i', done = function() return true end }\n");
+  INFO(test::all_problems(r));
+  REQUIRE(r.ok());
+  REQUIRE(r.warnings.size() == 1);
+  CHECK(r.warnings[0].file == "t.lua");
+  CHECK(r.warnings[0].line == 2);
+  CHECK(contains(r.warnings[0].message, "tissue 'sheet'"));
+  CHECK(contains(r.warnings[0].message, "locked to nu = 1/3"));
+  // at nu = 1/3 there is nothing to say
+  LoadResult q = test::load(
+      "scenario { name = 'x' }\n"
+      "tissue 'sheet' { material = { base = 'peritoneum', nu = 0.3333333333333333 }, model = 'wang-ch5', equilateral = { cols = 5, rows = 4, spacing = 0.01, flexion = true } }\n"
+      "step 's' { instruction = 'i', done = function() return true end }\n");
+  INFO(test::all_problems(q));
+  REQUIRE(q.ok());
+  CHECK(q.warnings.empty());
+}

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdio>
 
 #include "trocar/mesh_builders.h"
 #include "trocar/param_1d2d.h"
@@ -271,8 +272,83 @@ TEST_CASE("2D wang-ch6 on an irregular mesh: hard equilibrium, k >= 0, bending t
       ++count;
     }
   ratio /= count;
+  std::printf("jittered mesh: mean sum PU^3 / (-64 D A_m) over inner nodes = %.3f\n", ratio);
   INFO("mean sum PU^3 / (-64 D A_m) over inner nodes = " << ratio);
   CHECK(ratio > 0.25);
   CHECK(ratio < 1.05);
   CHECK(rep->max_residual > 0.0);  // over-determined: boundary nodes cannot meet all conditions
+}
+
+TEST_CASE("out-of-plane stability of preloaded sheets", "[thesis][param]") {
+  // Closed-form Ch. 6 preloads on the equilateral lattice: the flat sheet is stable (its only
+  // zero modes are the rigid ones). Reversing every preload (compressed structural springs,
+  // tensioned flexion springs) makes it unstable in many modes.
+  EquilateralDef def;
+  def.cols = 8;
+  def.rows = 8;
+  def.spacing = 0.01;
+  def.flexion = true;
+  auto lat = build_equilateral(def);
+  REQUIRE(lat);
+  TissueModel t = *lat;
+  const Material m = plate_material();
+  REQUIRE(parameterize(t, m, Scheme::kWangCh5));
+  CHECK(transverse_negative_modes(t) == 0);
+  TissueModel flipped = t;
+  for (double& p : flipped.spring_preload) p = -p;
+  CHECK(transverse_negative_modes(flipped) > 10);
+  // no preload: neutral (K = 0), not unstable, and parameterize does not check it
+  TissueModel naive = *lat;
+  auto rn = parameterize(naive, m, Scheme::kNaive);
+  REQUIRE(rn);
+  CHECK(rn->transverse_negative_modes == -1);
+  CHECK(transverse_negative_modes(naive) == 0);
+
+  // wang-ch6 reports the check; weights from the unstable corner of the plate sweep (prestress
+  // 0.3, isotropy 1) make this jittered sheet unstable and say so in a warning
+  std::vector<Vec3> nodes;
+  std::vector<Triangle> tris;
+  const int nx = 13, ny = 10;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const bool inner = i > 0 && j > 0 && i < nx - 1 && j < ny - 1;
+      const double jx = inner ? 0.002 * std::sin(3.1 * i + 1.7 * j) : 0.0;
+      const double jy = inner ? 0.002 * std::cos(2.3 * i - 0.7 * j) : 0.0;
+      nodes.push_back(Vec3{0.01 * i + jx, 0.01 * j + jy, 0.0});
+    }
+  for (int j = 0; j + 1 < ny; ++j)
+    for (int i = 0; i + 1 < nx; ++i) {
+      const int a = j * nx + i, b = a + 1, c = a + nx + 1, d = a + nx;
+      tris.push_back(Triangle{{a, b, c}});
+      tris.push_back(Triangle{{a, c, d}});
+    }
+  auto sheet = build_triangle_mesh(nodes, tris, "jittered-sheet");
+  REQUIRE(sheet);
+  TissueModel good = *sheet;
+  auto rg = parameterize(good, m, Scheme::kWangCh6);
+  REQUIRE(rg);
+  CHECK(rg->transverse_negative_modes == transverse_negative_modes(good));
+  std::printf("jittered sheet, default weights: %d unstable modes\n", rg->transverse_negative_modes);
+  ParameterizationOptions bad_weights;
+  bad_weights.prestress_weight = 0.3;
+  bad_weights.isotropy_weight = 1.0;
+  TissueModel bad = *sheet;
+  auto rb = parameterize(bad, m, Scheme::kWangCh6, bad_weights);
+  REQUIRE(rb);
+  std::printf("jittered sheet, prestress 0.3 / isotropy 1: %d unstable modes\n", rb->transverse_negative_modes);
+  CHECK(rb->transverse_negative_modes == transverse_negative_modes(bad));
+  bool warned = false;
+  for (const auto& w : rb->warnings) warned |= w.find("unstable out-of-plane") != std::string::npos;
+  CHECK(warned == (rb->transverse_negative_modes > 0));
+
+  // impossible weights are an error, not a silent clamp
+  ParameterizationOptions nan_weight;
+  nan_weight.isotropy_weight = NAN;
+  TissueModel e = *sheet;
+  auto re = parameterize(e, m, Scheme::kWangCh6, nan_weight);
+  REQUIRE_FALSE(re);
+  CHECK(re.error().message().find("isotropy_weight") != std::string::npos);
+  ParameterizationOptions negative;
+  negative.prestress_weight = -1.0;
+  CHECK_FALSE(parameterize(e, m, Scheme::kWangCh6, negative));
 }

@@ -117,3 +117,30 @@ TEST_CASE("validate strip-cantilever", "[thesis][validate]") {
   // without preload the strip is far off: more than 10x the Euler-Bernoulli deflection
   CHECK(find_row(rows, "naive", "tip deflection m, 31 intervals")->measured > 10 * ref);
 }
+
+// Sec. 6.4.1: the four plates (about 2 s each). The small-deflection MSD answer must be within the
+// paper's own error against FEM (7.8 / 28 / 16 / 45 %), and the unpreloaded model far worse.
+TEST_CASE("validate the Sec. 6.4.1 plates against the paper's errors", "[thesis][validate]") {
+  const struct {
+    const char* name;
+    double paper;
+  } cases[] = {{"plate-corner", 0.078},
+               {"plate-pressure", 0.28},
+               {"plate-hole-corner", 0.16},
+               {"plate-hole-pressure", 0.45}};
+  for (const auto& c : cases) {
+    INFO(c.name);
+    const auto rows = run_case(c.name);
+    require_all_checked_pass(rows);
+    const auto* lin = find_row(rows, "wang-ch6", "max |w| m, linearised MSD (small deflection)");
+    REQUIRE(lin != nullptr);
+    CHECK(lin->error <= c.paper);
+    CHECK(lin->tolerance == c.paper);
+    const auto* ref = find_row(rows, "fem-morley", "max |w| m, 4x-refined vs 16x-refined");
+    REQUIRE(ref != nullptr);
+    CHECK(ref->error < 0.002);  // the reference's own discretisation error is negligible
+    const auto* none = find_row(rows, "wang-ch6-no-preload", "max |w| m, static, P = 0");
+    REQUIRE(none != nullptr);
+    CHECK(none->error > 10.0);  // the paper: 19-39 times off without preload
+  }
+}

@@ -75,6 +75,13 @@ IdealCharacteristic ideal_characteristic_1d(double ei, double spacing, double rh
 /// number of springs added.
 int add_flexion_springs_2d(TissueModel& model);
 
+/// Number of negative eigenvalues of the small-deflection out-of-plane stiffness of a flat,
+/// preloaded network at rest, every node free: K = sum_s (P_s/U_s)(e_a - e_b)(e_a - e_b)^T (only
+/// the preloads enter). 0: the flat sheet is stable (its rigid modes excepted); > 0: that many
+/// local buckling modes, where compressed springs outweigh the tensioned ones. Pinned nodes are
+/// not taken into account (the free sheet is the stricter test). About 0.1 s at 10k nodes.
+int transverse_negative_modes(const TissueModel& model);
+
 /// Influence areas A_m (m^2): 1/3 of the incident triangle areas.
 std::vector<double> node_areas_2d(const TissueModel& model);
 

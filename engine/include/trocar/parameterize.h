@@ -44,6 +44,12 @@ struct ParameterizationOptions {
   /// scheme in docs/thesis-validation.md).
   double stretch_weight = 1.0;
   double bend_weight = 1.0;
+  /// 2D wang-ch6 preload rows, relative to the bending magnitude (6.66) row (weight
+  /// sqrt(bend_weight)): the zero-prestress rows (6.55)-(6.57) and the isotropy rows (6.60)-(6.63).
+  /// The defaults come from a sweep over the Sec. 6.4.1 plates (`trocar validate --case
+  /// plate-weight-sweep`, docs/thesis-validation.md); the plate response is very sensitive to them.
+  double prestress_weight = 1.0;
+  double isotropy_weight = 0.06;
 };
 
 struct ParameterizationReport {
@@ -51,6 +57,9 @@ struct ParameterizationReport {
   std::vector<double> node_residual;     // (nnode) per-node condition residual, scheme-defined units
   double max_residual = 0.0;
   double rest_imbalance = 0.0;           // N, max |net preload| over free nodes
+  /// Flat 2D meshes with preload: negative eigenvalues of the out-of-plane stiffness of the free
+  /// sheet (transverse_negative_modes; > 0 also adds a warning). -1: not checked (1D, 3D).
+  int transverse_negative_modes = -1;
   double solve_seconds = 0.0;            // wall time of the solve
   int iterations = 0;                    // least-squares active-set iterations (0 for closed forms)
   std::vector<std::string> warnings;     // e.g. "spring networks are locked to nu = 1/4 ..."

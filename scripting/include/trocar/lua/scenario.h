@@ -193,6 +193,9 @@ struct LoadOptions {
 struct LoadResult {
   std::unique_ptr<Scenario> scenario;  // null on failure
   std::vector<Problem> problems;
+  /// Non-fatal notes, each naming its declaration: parameterization warnings (the Poisson ratio a
+  /// spring network cannot have, an unstable preloaded sheet). `trocar check` prints them.
+  std::vector<Problem> warnings;
   bool ok() const { return scenario != nullptr && problems.empty(); }
 };
 LoadResult load_scenario(const std::string& path, const LoadOptions& options = {});
