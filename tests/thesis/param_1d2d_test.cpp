@@ -256,9 +256,9 @@ TEST_CASE("2D wang-ch6 on an irregular mesh: hard equilibrium, k >= 0, bending t
   CHECK(rep->rest_imbalance <= 1e-10 * pmax);  // (6.67)-(6.68) hard
   for (double k : model->spring_stiffness) CHECK(k >= 0.0);
   // (6.66) over the inner nodes: sum PU^3 must be negative (first-order bending resistance) at
-  // every one. Its magnitude is a soft row traded against eight others: on this mesh the mean
-  // reaches only ~0.28 of -64 D A_m (a limit reported in docs/thesis-validation.md); the bound
-  // below guards against regressions of that value.
+  // every one. Its magnitude is a soft row traded against eight others: with the default weights
+  // the mean on this mesh is 0.98 of -64 D A_m (0.28 with the former prestress 3 / isotropy 1,
+  // docs/thesis-validation.md); the bound guards against a regression to that.
   const double d = 1e6 * 1e-9 / (12 * (1 - 0.09));
   const auto area = node_areas_2d(*model);
   double ratio = 0.0;
@@ -274,7 +274,7 @@ TEST_CASE("2D wang-ch6 on an irregular mesh: hard equilibrium, k >= 0, bending t
   ratio /= count;
   std::printf("jittered mesh: mean sum PU^3 / (-64 D A_m) over inner nodes = %.3f\n", ratio);
   INFO("mean sum PU^3 / (-64 D A_m) over inner nodes = " << ratio);
-  CHECK(ratio > 0.25);
+  CHECK(ratio > 0.9);
   CHECK(ratio < 1.05);
   CHECK(rep->max_residual > 0.0);  // over-determined: boundary nodes cannot meet all conditions
 }
