@@ -20,6 +20,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -32,6 +33,7 @@
 #include "trocar/mesh_builders.h"
 #include "trocar/mesh_io.h"
 #include "trocar/parameterize.h"
+#include "trocar/result.h"
 #include "trocar/step.h"
 #include "trocar/tissue_state.h"
 
@@ -52,8 +54,11 @@ using Clock = std::chrono::steady_clock;
 
 const char* kUsage =
     "usage: trocar bench accuracy [--quick] --out DIR\n"
-    "  --quick    small sweep (3 coarse levels per case, < 2 min), used by the tests\n"
-    "  --out DIR  output folder (created): accuracy.csv, accuracy.json, accuracy.md, accuracy_<case>.png";
+    "       trocar bench accuracy --plots-from FILE.csv --out DIR\n"
+    "  --quick             small sweep (3 coarse levels per case, < 2 min), used by the tests\n"
+    "  --out DIR           output folder (created): accuracy.csv, accuracy.json, accuracy.md,\n"
+    "                      accuracy_<case>.png\n"
+    "  --plots-from FILE   no sweep: redraw the PNG plots from an accuracy.csv of an earlier run";
 
 std::string fmt(double v, const char* f = "%.6g") {
   char b[64];
@@ -293,6 +298,74 @@ bool write_outputs(const std::string& dir, const std::vector<RunRecord>& runs, d
   return true;
 }
 
+// One CSV line into fields ("..." quoting with "" for a quote, as csv_escape writes).
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> f(1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        f.back() += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        f.back() += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      f.emplace_back();
+    } else if (c != '\r') {
+      f.back() += c;
+    }
+  }
+  return f;
+}
+
+// The fields the plots need, from an accuracy.csv; an error names the file and line.
+Result<std::vector<RunRecord>> read_runs_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return make_error(path, "cannot open");
+  std::string line;
+  if (!std::getline(in, line)) return make_error(path, "empty file");
+  const std::vector<std::string> header = split_csv(line);
+  auto column = [&](const char* name) -> int {
+    for (std::size_t i = 0; i < header.size(); ++i)
+      if (header[i] == name) return static_cast<int>(i);
+    return -1;
+  };
+  const int c_case = column("case"), c_model = column("model"), c_int = column("integrator"),
+            c_level = column("level"), c_err = column("error"), c_step = column("step_ms"),
+            c_ok = column("ok");
+  if (c_case < 0 || c_model < 0 || c_int < 0 || c_level < 0 || c_err < 0 || c_step < 0 || c_ok < 0)
+    return make_error(path, "not an accuracy.csv (needs case, model, integrator, level, error, "
+                            "step_ms and ok columns)");
+  std::vector<RunRecord> runs;
+  int line_no = 1;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty()) continue;
+    const std::vector<std::string> f = split_csv(line);
+    if (f.size() != header.size())
+      return make_error(path + ":" + std::to_string(line_no),
+                        std::to_string(f.size()) + " fields, the header has " +
+                            std::to_string(header.size()));
+    RunRecord r;
+    r.case_name = f[static_cast<std::size_t>(c_case)];
+    r.model = f[static_cast<std::size_t>(c_model)];
+    r.integrator = f[static_cast<std::size_t>(c_int)];
+    r.level = std::atoi(f[static_cast<std::size_t>(c_level)].c_str());
+    r.error = std::strtod(f[static_cast<std::size_t>(c_err)].c_str(), nullptr);
+    r.step_ms = std::strtod(f[static_cast<std::size_t>(c_step)].c_str(), nullptr);
+    r.ok = f[static_cast<std::size_t>(c_ok)] == "1";
+    runs.push_back(r);
+  }
+  if (runs.empty()) return make_error(path, "no runs");
+  return runs;
+}
+
 #if TROCAR_ACCURACY_PLOTS
 void write_plots(const std::string& dir, const std::vector<RunRecord>& runs, std::vector<std::string>* errors) {
   std::vector<std::string> cases;
@@ -334,10 +407,11 @@ void write_plots(const std::string& dir, const std::vector<RunRecord>& runs, std
 
 int run_accuracy(const std::vector<std::string>& args) {
   bool quick = false;
-  std::string out;
+  std::string out, plots_from;
   for (std::size_t i = 0; i < args.size(); ++i) {
     if (args[i] == "--quick") quick = true;
     else if (args[i] == "--out" && i + 1 < args.size()) out = args[++i];
+    else if (args[i] == "--plots-from" && i + 1 < args.size()) plots_from = args[++i];
     else {
       std::fprintf(stderr, "trocar bench accuracy: unknown or incomplete option '%s'\n%s\n", args[i].c_str(), kUsage);
       return 2;
@@ -352,6 +426,25 @@ int run_accuracy(const std::vector<std::string>& args) {
   if (::stat(out.c_str(), &sb) != 0 || !S_ISDIR(sb.st_mode)) {
     std::fprintf(stderr, "trocar bench accuracy: cannot create output folder '%s'\n", out.c_str());
     return 1;
+  }
+  if (!plots_from.empty()) {
+    auto runs = read_runs_csv(plots_from);
+    if (!runs) {
+      std::fprintf(stderr, "trocar bench accuracy: %s\n", runs.error().message().c_str());
+      return 1;
+    }
+#if TROCAR_ACCURACY_PLOTS
+    std::vector<std::string> errors;
+    write_plots(out, *runs, &errors);
+    for (const std::string& e : errors) std::fprintf(stderr, "trocar bench accuracy: %s\n", e.c_str());
+    if (!errors.empty()) return 1;
+    std::printf("wrote the plots of %zu runs from %s into %s\n", runs->size(), plots_from.c_str(),
+                out.c_str());
+    return 0;
+#else
+    std::fprintf(stderr, "trocar bench accuracy: this build has no VTK plots\n");
+    return 1;
+#endif
   }
   RunOptions opt;
   opt.quick = quick;

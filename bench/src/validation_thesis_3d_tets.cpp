@@ -100,25 +100,28 @@ void run_cube_stretch(std::vector<ValidationRow>& out) {
     const bool wang = scheme == Scheme::kWangCh7;
     stretch_rows(out, scheme_name(scheme), "lattice 10^3", model, 0.02, 0.02, wang);
   }
-  // Unstructured: the Gmsh tet cube (assets/meshes/cube_10.msh), least squares.
-  auto tets = thesis3d::load_asset_tets("assets/meshes/cube_10.msh");
-  if (!tets) {
-    out.push_back(make_row("cube-stretch", "wang-ch7", "tet cube", NAN, 1, 0.1, true,
-                           tets.error().message()));
-    return;
-  }
-  for (Scheme scheme : {Scheme::kWangCh7, Scheme::kNaive}) {
-    TissueModel model = tets.value();
-    if (auto rep = parameterize(model, mat, scheme); !rep) {
-      out.push_back(make_row("cube-stretch", scheme_name(scheme), "tet cube", NAN, 1, 0.1, true,
-                             rep.error().message()));
-      continue;
+  // Unstructured: the Gmsh tet cubes (assets/meshes/cube_10.msh and, twice as fine,
+  // cube_10_fine.msh), least squares; the two sizes show whether the error is discretisation.
+  for (const char* asset : {"assets/meshes/cube_10.msh", "assets/meshes/cube_10_fine.msh"}) {
+    auto tets = thesis3d::load_asset_tets(asset);
+    if (!tets) {
+      out.push_back(make_row("cube-stretch", "wang-ch7", "tet cube", NAN, 1, 0.1, true,
+                             tets.error().message()));
+      return;
     }
-    // The text: tensile resistance "very close", Poisson effect "not accurately achieved ... not
-    // even the same in two lateral directions"; it gives no numbers. Reported, not checked: the
-    // coarse unstructured mesh is a documented limit (docs/thesis-validation.md, 3D section).
-    const std::string mesh = "tets " + std::to_string(model.node_count()) + "n";
-    stretch_rows(out, scheme_name(scheme), mesh, model, 0.10, 0.0, false);
+    for (Scheme scheme : {Scheme::kWangCh7, Scheme::kNaive}) {
+      TissueModel model = tets.value();
+      if (auto rep = parameterize(model, mat, scheme); !rep) {
+        out.push_back(make_row("cube-stretch", scheme_name(scheme), "tet cube", NAN, 1, 0.1, true,
+                               rep.error().message()));
+        continue;
+      }
+      // The text: tensile resistance "very close", Poisson effect "not accurately achieved ... not
+      // even the same in two lateral directions"; it gives no numbers. Reported, not checked: the
+      // coarse unstructured mesh is a documented limit (docs/thesis-validation.md, 3D section).
+      const std::string mesh = "tets " + std::to_string(model.node_count()) + "n";
+      stretch_rows(out, scheme_name(scheme), mesh, model, 0.10, 0.0, false);
+    }
   }
 }
 
@@ -127,8 +130,8 @@ void run_shaft_stretch(std::vector<ValidationRow>& out) {
   const double R = 0.05, L = 0.15;
   auto tets = thesis3d::load_asset_tets("assets/meshes/shaft_r5_l15.msh");
   if (!tets) {
-    out.push_back(make_row("shaft-stretch", "wang-ch7", "load", NAN, 1, 0.1, true,
-                           tets.error().message()));
+    out.push_back(
+        make_row("shaft-stretch", "wang-ch7", "load", NAN, 1, 0.1, true, tets.error().message()));
     return;
   }
   const double vol_ratio = mesh_volume(tets.value()) / (kPi * R * R * L);
@@ -146,11 +149,10 @@ void run_shaft_stretch(std::vector<ValidationRow>& out) {
       const double F = kE * kPi * R * R * strain;
       const thesis3d::StretchResult r = thesis3d::stretch_static(model, 2, F);
       const std::string dir = strain > 0 ? "stretch" : "compress";
-      out.push_back(make_row("shaft-stretch", scheme_name(scheme),
-                             mesh + " " + dir + " F/dL N/m", r.ok ? r.stiffness : NAN,
-                             kE * kPi * R * R / L, 0.10, wang,
-                             "ref pi E R^2/L (7.75); mesh/cylinder volume " +
-                                 fmt("%.4f", vol_ratio)));
+      out.push_back(
+          make_row("shaft-stretch", scheme_name(scheme), mesh + " " + dir + " F/dL N/m",
+                   r.ok ? r.stiffness : NAN, kE * kPi * R * R / L, 0.10, wang,
+                   "ref pi E R^2/L (7.75); mesh/cylinder volume " + fmt("%.4f", vol_ratio)));
       if (strain > 0) {
         out.push_back(make_row("shaft-stretch", scheme_name(scheme), mesh + " nu_xz",
                                r.ok ? r.nu_lateral[0] : NAN, 0.25, 0.0, false));
@@ -166,8 +168,8 @@ void run_shaft_torsion(std::vector<ValidationRow>& out) {
   const double R = 0.05;
   auto tets = thesis3d::load_asset_tets("assets/meshes/shaft_r5_l15.msh");
   if (!tets) {
-    out.push_back(make_row("shaft-torsion", "wang-ch7", "load", NAN, 1, 0.1, true,
-                           tets.error().message()));
+    out.push_back(
+        make_row("shaft-torsion", "wang-ch7", "load", NAN, 1, 0.1, true, tets.error().message()));
     return;
   }
   const double G = kE / (2.0 * (1.0 + 0.25));
@@ -228,10 +230,11 @@ ResidualStats residual_stats(const TissueModel& model) {
 void isotropy_rows(std::vector<ValidationRow>& out, const std::string& mesh, TissueModel& model,
                    bool force_lsq, bool box) {
   const Material mat = ch7_material();
-  auto rep = force_lsq ? parameterize_3d_lsq(model, mat) : parameterize(model, mat, Scheme::kWangCh7);
+  auto rep =
+      force_lsq ? parameterize_3d_lsq(model, mat) : parameterize(model, mat, Scheme::kWangCh7);
   if (!rep) {
-    out.push_back(make_row("tet-isotropy", "wang-ch7", mesh, NAN, 0, 1e-9, true,
-                           rep.error().message()));
+    out.push_back(
+        make_row("tet-isotropy", "wang-ch7", mesh, NAN, 0, 1e-9, true, rep.error().message()));
     return;
   }
   const ResidualStats st = residual_stats(model);
@@ -242,23 +245,25 @@ void isotropy_rows(std::vector<ValidationRow>& out, const std::string& mesh, Tis
                          std::min(0.0, st.k_min), 0.0, 0.0, true, fmt("min k = %.4g", st.k_min)));
   const auto zeros = std::count_if(model.spring_stiffness.begin(), model.spring_stiffness.end(),
                                    [](double k) { return k == 0.0; });
-  out.push_back(make_row("tet-isotropy", "wang-ch7", mesh + " springs at the bound k = 0 (fraction)",
+  out.push_back(make_row("tet-isotropy", "wang-ch7",
+                         mesh + " springs at the bound k = 0 (fraction)",
                          static_cast<double>(zeros) / model.spring_count(), 0.0, 0.0, false,
                          std::to_string(zeros) + " of " + std::to_string(model.spring_count())));
   const char* ring_name[3] = {" surface", " ring 1", " deep (ring >= 2)"};
   for (int i = 2; i >= 0; --i) {
     if (st.ring_count[i] == 0) continue;
-    out.push_back(make_row("tet-isotropy", "wang-ch7",
-                           mesh + ring_name[i] + " mean isotropy residual", st.ring_mean[i], 0.0,
-                           0.0, false,
-                           std::to_string(st.ring_count[i]) + " nodes" + (i == 2 ? "; " + note : "")));
+    out.push_back(
+        make_row("tet-isotropy", "wang-ch7", mesh + ring_name[i] + " mean isotropy residual",
+                 st.ring_mean[i], 0.0, 0.0, false,
+                 std::to_string(st.ring_count[i]) + " nodes" + (i == 2 ? "; " + note : "")));
   }
   out.push_back(make_row("tet-isotropy", "wang-ch7", mesh + " deep max isotropy residual",
                          st.deep_max, 0.0, 0.0, false));
   if (box) {
     const thesis3d::UniaxialResult u = thesis3d::uniaxial_linear(model, 0, 1e-3);
     out.push_back(make_row("tet-isotropy", "wang-ch7", mesh + " block E_eff/E along x",
-                           u.ok ? u.young / kE : NAN, 1.0, 0.0, false, "linear, free lateral faces"));
+                           u.ok ? u.young / kE : NAN, 1.0, 0.0, false,
+                           "linear, free lateral faces"));
     out.push_back(make_row("tet-isotropy", "wang-ch7", mesh + " block nu_yx",
                            u.ok ? u.nu_lateral[0] : NAN, 0.25, 0.0, false));
     out.push_back(make_row("tet-isotropy", "wang-ch7", mesh + " block nu_zx",
@@ -295,11 +300,13 @@ void run_tet_isotropy(std::vector<ValidationRow>& out) {
               deep = deep && p[a] - lo[a] >= 0.04 - 1e-9 && hi[a] - p[a] >= 0.04 - 1e-9;
           }
           if (!deep) continue;
-          const double ref = std::abs(solved.spring_rest_length[s] - 0.02) < 1e-9 ? k.k_axis : k.k_diag;
+          const double ref =
+              std::abs(solved.spring_rest_length[s] - 0.02) < 1e-9 ? k.k_axis : k.k_diag;
           worst = std::max(worst, std::abs(solved.spring_stiffness[s] - ref) / ref);
         }
-        out.push_back(make_row("tet-isotropy", "wang-ch7", "bcc 7^3 (solver) deep-interior k vs 2Eh/5, 3Eh/5",
-                               worst, 0.0, 0.05, true, "max relative deviation"));
+        out.push_back(make_row("tet-isotropy", "wang-ch7",
+                               "bcc 7^3 (solver) deep-interior k vs 2Eh/5, 3Eh/5", worst, 0.0, 0.05,
+                               true, "max relative deviation"));
       }
     }
   }
@@ -315,8 +322,8 @@ void run_tet_isotropy(std::vector<ValidationRow>& out) {
   for (const char* asset : {"assets/meshes/cube_10.msh", "assets/meshes/shaft_r5_l15.msh"}) {
     auto mesh = thesis3d::load_asset_tets(asset);
     if (!mesh) {
-      out.push_back(make_row("tet-isotropy", "wang-ch7", asset, NAN, 0, 0, true,
-                             mesh.error().message()));
+      out.push_back(
+          make_row("tet-isotropy", "wang-ch7", asset, NAN, 0, 0, true, mesh.error().message()));
       continue;
     }
     const std::string name = std::string(asset).substr(std::string(asset).rfind('/') + 1) + " " +
@@ -347,9 +354,9 @@ void run_tet_lsq_timing(std::vector<ValidationRow>& out) {
     const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const std::string label = std::to_string(model.node_count()) + " nodes, " +
                               std::to_string(model.spring_count()) + " springs";
-    out.push_back(make_row("tet-lsq-timing", "wang-ch7", label + " solve s", rep ? sec : NAN, 0.0,
-                           0.0, false, rep ? std::to_string(rep->iterations) + " active-set iterations"
-                               : rep.error().message()));
+    out.push_back(make_row(
+        "tet-lsq-timing", "wang-ch7", label + " solve s", rep ? sec : NAN, 0.0, 0.0, false,
+        rep ? std::to_string(rep->iterations) + " active-set iterations" : rep.error().message()));
   }
 }
 

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <algorithm>
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <set>
@@ -135,4 +136,16 @@ TEST_CASE("accuracy: the quick sweep writes complete, finite results", "[accurac
       val_error = r.error;
   REQUIRE(std::isfinite(val_error));
   CHECK(plate_msd_error == Approx(val_error).epsilon(1e-5));  // CSV keeps 6 significant digits
+
+  // the plots can be redrawn from the CSV alone, and a broken CSV is an error naming its line
+  const std::string redraw = std::string(TROCAR_BINARY_DIR) + "/accuracy-quick-test-redraw";
+  std::remove((redraw + "/accuracy_torsion.png").c_str());
+  REQUIRE(b->run({"--plots-from", dir + "/accuracy.csv", "--out", redraw}) == 0);
+  CHECK(file_size(redraw + "/accuracy_torsion.png") > 1000);
+  {
+    std::ofstream bad(redraw + "/broken.csv");
+    bad << "case,model,integrator,level,error,step_ms,ok\ncantilever,msd-naive,implicit-euler,1,0.5\n";
+  }
+  CHECK(b->run({"--plots-from", redraw + "/broken.csv", "--out", redraw}) == 1);
+  CHECK(b->run({"--plots-from", redraw + "/no-such.csv", "--out", redraw}) == 1);
 }

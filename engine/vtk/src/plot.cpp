@@ -71,7 +71,7 @@ Result<void> write_plot_png(const Plot& plot, const std::string& path) {
 
   std::vector<vtkSmartPointer<vtkTable>> tables;  // kept alive until rendering
   auto add_series = [&](const std::vector<double>& xs, const std::vector<double>& ys, const std::string& name,
-                        bool line, double width, const Rgb& c, bool dashed) {
+                        bool line, double width, const Rgb& c, bool dashed, int style) {
     vtkNew<vtkDoubleArray> xa, ya;
     xa->SetName("x");
     ya->SetName(name.c_str());
@@ -89,23 +89,30 @@ Result<void> write_plot_png(const Plot& plot, const std::string& path) {
     p->SetInputData(table, 0, 1);
     p->SetColor(c.r, c.g, c.b, 255);
     p->SetWidth(static_cast<float>(width));
-    if (dashed) p->GetPen()->SetLineType(vtkPen::DASH_LINE);
+    // Past the seven colours, series differ by marker shape or line pattern as well.
+    static const int kLineTypes[] = {vtkPen::SOLID_LINE, vtkPen::DASH_DOT_LINE, vtkPen::DOT_LINE};
+    static const int kMarkers[] = {vtkPlotPoints::CIRCLE, vtkPlotPoints::SQUARE,
+                                   vtkPlotPoints::DIAMOND, vtkPlotPoints::CROSS};
+    if (dashed)
+      p->GetPen()->SetLineType(vtkPen::DASH_LINE);
+    else if (line)
+      p->GetPen()->SetLineType(kLineTypes[style % 3]);
     if (!line) {
       if (auto* pts = vtkPlotPoints::SafeDownCast(p)) {
-        pts->SetMarkerStyle(vtkPlotPoints::CIRCLE);
+        pts->SetMarkerStyle(kMarkers[style % 4]);
         pts->SetMarkerSize(static_cast<float>(4.0 * width));
       }
     }
   };
   std::size_t k = 0;
   for (const PlotSeries& s : plot.series) {
-    add_series(s.x, s.y, s.name, s.line, s.width, kPalette[k % 7], false);
+    add_series(s.x, s.y, s.name, s.line, s.width, kPalette[k % 7], false, static_cast<int>(k / 7));
     ++k;
   }
   for (const auto& [x, name] : plot.vertical_lines) {
     const double lo = plot.log_y ? ymin / 1.5 : ymin - 0.05 * (ymax - ymin);
     const double hi = plot.log_y ? ymax * 1.5 : ymax + 0.05 * (ymax - ymin);
-    add_series({x, x}, {lo, hi}, name, true, 2.0, kPalette[7], true);
+    add_series({x, x}, {lo, hi}, name, true, 2.0, kPalette[7], true, 0);
   }
   view->GetRenderWindow()->Render();
   vtkNew<vtkWindowToImageFilter> grab;
