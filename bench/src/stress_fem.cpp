@@ -1,6 +1,6 @@
 // The FEM part of the hard-case catalogue (see trocar/bench/stress.h): inverted tetrahedra for the
-// linear and corotational reference FEM and for the tet-based MSD (a parameterized BCC lattice),
-// and a near-incompressible material (nu = 0.499) under load. Same pass criteria as the MSD cases:
+// linear and corotational reference FEM (4- and 10-node tets) and for the tet-based MSD (a
+// parameterized BCC lattice), and a near-incompressible material (nu = 0.499) under load. Same pass criteria as the MSD cases:
 // no NaN or Inf, energy never above energy in + tolerance, displacements bounded, valid final state.
 #include <algorithm>
 #include <cmath>
@@ -44,17 +44,26 @@ double max_disp(const FemModel& m, const std::vector<Vec3>& pos) {
   return d;
 }
 
-// A 3 x 1 x 1 cm box of 6 x 2 x 2 hexes (144 tets), x = 0 face pinned.
-FemModel fem_box(double nu, double young, double alpha, double beta, double lx = 0.03, int nx = 6) {
+// A 3 x 1 x 1 cm box of 6 x 2 x 2 hexes (144 tets), x = 0 face pinned; `quadratic`: the same tets
+// as 10-node elements (the mid-edge nodes of the pinned face are pinned with it).
+FemModel fem_box(double nu, double young, double alpha, double beta, double lx = 0.03, int nx = 6,
+                 bool quadratic = false) {
   const TetMesh mesh = build_box_tets(lx, 0.01, 0.01, nx, 2, 2);
   std::vector<std::int32_t> fixed;
   for (std::size_t i = 0; i < mesh.nodes.size(); ++i)
     if (mesh.nodes[i].x < 1e-12) fixed.push_back(static_cast<std::int32_t>(i));
-  FemModel m = build_fem_model(mesh.nodes, mesh.tets, soft(nu, young), fixed, "stress-box").value();
+  FemModel m = quadratic ? build_fem_model_quadratic(mesh.nodes, mesh.tets, soft(nu, young), fixed,
+                                                     "stress-box-t10")
+                               .value()
+                         : build_fem_model(mesh.nodes, mesh.tets, soft(nu, young), fixed,
+                                           "stress-box")
+                               .value();
   m.rayleigh_alpha = alpha;
   m.rayleigh_beta = beta;
   return m;
 }
+
+const char* order_tag(bool quadratic) { return quadratic ? "-t10" : ""; }
 
 // Pushes the free end face (x = lx) back through the last two layers of hexes: x -> lx - 1.5 h.
 // Every tet of the last layer is then inverted; the elements of the layer before are crushed.
@@ -66,9 +75,10 @@ void push_end_face_through(const FemModel& m, std::vector<Vec3>& pos, double lx,
 // Inverted elements at run time, implicit Euler: the body must untangle without NaN, energy never
 // above its initial (strain) energy, and end with no inverted tet.
 void fem_inverted_dynamic(std::vector<StressRow>& out) {
+  for (bool quadratic : {false, true})
   for (FemFormulation f : {FemFormulation::kLinear, FemFormulation::kCorotational}) {
     const double lx = 0.03, h = 0.005;
-    const FemModel model = fem_box(0.3, 1e4, 5.0, 1e-3, lx, 6);
+    const FemModel model = fem_box(0.3, 1e4, 5.0, 1e-3, lx, 6, quadratic);
     FemState st = make_fem_rest_state(model);
     push_end_face_through(model, st.pos, lx, h);
     const int inverted0 = fem_inverted_count(model, st.pos);
@@ -79,7 +89,7 @@ void fem_inverted_dynamic(std::vector<StressRow>& out) {
     const FemLoads loads;  // no load, no gravity: no work in
     StressRow row;
     row.case_name = "fem-inverted";
-    row.integrator = std::string("implicit-euler-") + fem_formulation_name(f);
+    row.integrator = std::string("implicit-euler-") + fem_formulation_name(f) + order_tag(quadratic);
     const double e0 = fem_strain_energy(model, f, st.pos);
     const double d0 = max_disp(model, st.pos);
     row.displacement_bound = 1.5 * d0;
@@ -113,9 +123,10 @@ void fem_inverted_dynamic(std::vector<StressRow>& out) {
 // residual tolerance has a scale): it must reach the same equilibrium as a solve from rest, with
 // no inverted tet and no NaN.
 void fem_inverted_static(std::vector<StressRow>& out) {
+  for (bool quadratic : {false, true})
   for (FemFormulation f : {FemFormulation::kLinear, FemFormulation::kCorotational}) {
     const double lx = 0.03, h = 0.005;
-    const FemModel model = fem_box(0.3, 1e4, 0.0, 0.0, lx, 6);
+    const FemModel model = fem_box(0.3, 1e4, 0.0, 0.0, lx, 6, quadratic);
     FemLoads loads;
     loads.body_acceleration = Vec3{0.0, 0.0, -0.981};
     FemStaticSettings s;
@@ -130,7 +141,7 @@ void fem_inverted_static(std::vector<StressRow>& out) {
     const FemStaticReport rep = fem_solve_static(model, st, loads, s);
     StressRow row;
     row.case_name = "fem-inverted";
-    row.integrator = std::string("static-") + fem_formulation_name(f);
+    row.integrator = std::string("static-") + fem_formulation_name(f) + order_tag(quadratic);
     row.displacement_bound = 1.5 * d0;
     row.steps = rep.iterations;
     row.nan_seen = !finite_all(st.pos);
@@ -174,8 +185,9 @@ double beam_tip_deflection(const Material& m, double len, double side, double g)
 }
 
 // Tip deflection of the 4 x 1 x 1 cm cantilever under gravity by the static solver.
-double static_tip_deflection(double nu, FemFormulation f, FemStaticReport* rep, bool* finite) {
-  const FemModel model = fem_box(nu, 1e5, 0.0, 0.0, 0.04, 8);
+double static_tip_deflection(double nu, FemFormulation f, bool quadratic, FemStaticReport* rep,
+                             bool* finite) {
+  const FemModel model = fem_box(nu, 1e5, 0.0, 0.0, 0.04, 8, quadratic);
   FemState st = make_fem_rest_state(model);
   FemLoads loads;
   loads.body_acceleration = Vec3{0.0, 0.0, -9.81};
@@ -195,14 +207,15 @@ double static_tip_deflection(double nu, FemFormulation f, FemStaticReport* rep, 
 // case checks that nothing goes non-finite or gains energy, not the deflection.
 void fem_nu0499(std::vector<StressRow>& out) {
   const double len = 0.04, side = 0.01, nu = 0.499;
+  for (bool quadratic : {false, true})
   for (FemFormulation f : {FemFormulation::kLinear, FemFormulation::kCorotational}) {
     // static: U must not exceed the work of the load (linear elasticity: U = W / 2)
     {
       FemStaticReport rep, rep3;
       bool fin = false, fin3 = false;
-      const double w = static_tip_deflection(nu, f, &rep, &fin);
-      const double w3 = static_tip_deflection(0.3, f, &rep3, &fin3);
-      const FemModel model = fem_box(nu, 1e5, 0.0, 0.0, len, 8);
+      const double w = static_tip_deflection(nu, f, quadratic, &rep, &fin);
+      const double w3 = static_tip_deflection(0.3, f, quadratic, &rep3, &fin3);
+      const FemModel model = fem_box(nu, 1e5, 0.0, 0.0, len, 8, quadratic);
       FemState st = make_fem_rest_state(model);
       FemLoads loads;
       loads.body_acceleration = Vec3{0.0, 0.0, -9.81};
@@ -218,7 +231,7 @@ void fem_nu0499(std::vector<StressRow>& out) {
       const double w_eb = beam_tip_deflection(soft(nu, 1e5), len, side, 9.81);
       StressRow row;
       row.case_name = "fem-nu-0499";
-      row.integrator = std::string("static-") + fem_formulation_name(f);
+      row.integrator = std::string("static-") + fem_formulation_name(f) + order_tag(quadratic);
       row.steps = rep.iterations;
       row.nan_seen = !fin || !finite_all(st.pos);
       row.max_displacement = row.nan_seen ? 1e9 : max_disp(model, st.pos);
@@ -228,14 +241,14 @@ void fem_nu0499(std::vector<StressRow>& out) {
       row.pass = row.recovered && row.energy_ratio <= 1.0 && row.max_displacement <= row.displacement_bound;
       row.note = "tip deflection " + std::to_string(w * 1e3) + " mm vs " + std::to_string(w3 * 1e3) +
                  " mm at nu = 0.3 and " + std::to_string(w_eb * 1e3) +
-                 " mm Euler-Bernoulli: volumetric locking of linear tets (expected), ratio " +
+                 " mm Euler-Bernoulli: volumetric locking (expected; milder in 10-node tets), ratio " +
                  std::to_string(w / w_eb) + "; " + (rep.converged ? "converged" : "NOT converged") +
                  "; energy ratio = U / W";
       out.push_back(row);
     }
     // dynamic: released from rest under gravity; E_mech = T + U <= W_gravity(t) + 1% of the scale
     {
-      const FemModel model = fem_box(nu, 1e5, 2.0, 1e-3, len, 8);
+      const FemModel model = fem_box(nu, 1e5, 2.0, 1e-3, len, 8, quadratic);
       FemState st = make_fem_rest_state(model);
       FemLoads loads;
       loads.body_acceleration = Vec3{0.0, 0.0, -9.81};
@@ -246,7 +259,7 @@ void fem_nu0499(std::vector<StressRow>& out) {
       FemWorkspace ws;
       StressRow row;
       row.case_name = "fem-nu-0499";
-      row.integrator = std::string("implicit-euler-") + fem_formulation_name(f);
+      row.integrator = std::string("implicit-euler-") + fem_formulation_name(f) + order_tag(quadratic);
       row.displacement_bound = 2.0 * beam_tip_deflection(soft(nu, 1e5), len, side, 9.81);
       double worst = 0.0, scale = 0.0;
       for (long n = 0; n < 1500; ++n) {

@@ -273,9 +273,12 @@ FemStaticReport fem_solve_static(const FemModel& model, FemState& state, const F
       rep.converged = rep.relative_residual <= std::max(settings.relative_tolerance, 1e-6);
       break;
     }
-    // stagnation at the round-off floor: accept if it is small, stop either way
-    if (it > 0 && rep.relative_residual > 0.5 * previous) {
-      rep.converged = rep.relative_residual <= 1e-6;
+    // Stagnation at the round-off floor: accept once the residual is small and stops falling.
+    // A large residual that stalls or grows is not a floor: from a tangled start (inverted
+    // elements) the fixed-point iteration often climbs for a few iterations while the rotations
+    // settle, so it goes on until max_iterations (stress case fem-inverted, 10-node rows).
+    if (it > 0 && rep.relative_residual > 0.5 * previous && rep.relative_residual <= 1e-6) {
+      rep.converged = true;
       break;
     }
     previous = rep.relative_residual;
