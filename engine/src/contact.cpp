@@ -195,11 +195,48 @@ void World::Impl::detect_contacts(double h) {
           rec.spring.stiffness = weight * t.contact_stiffness;
           rec.spring.damping = weight * t.contact_damping;
           contacts.push_back(rec);
-          t.attachments.push_back(rec.spring);
         }
       }
     }
   }
+  cap_contact_stiffness(h);
+}
+
+void World::Impl::cap_contact_stiffness(double h) {
+  // A contact spring is found at the start of a collision sub-step and then held, its anchor fixed,
+  // for the whole sub-step h (s). On a node of mass m (kg) a summed contact stiffness k (N/m)
+  // swings the node at w = sqrt(k/m) rad/s. An explicit integrator follows that swing: started at
+  // depth d, the node is at d*cos(w*t), so for w*h > pi/2 the held spring carries it through the
+  // surface and out the other side within the sub-step, and for w*h > pi it comes back towards the
+  // tool before the contact is looked at again and lands deeper the next sub-step. On the flap
+  // drill's 12.5 mg sheet nodes, 200 N/m at h = 1 ms is w*h = 4: the depth grew about 2.4x every 2
+  // ms from some 10 um until a spring tore, and whether it started hung on 0.1 ms or float32
+  // changes of the tool path. Holding the summed stiffness of a free node to (pi/2)^2 m/h^2 keeps
+  // w*h <= pi/2: the spring only pushes the node out, never through (about 31 N/m on those nodes at
+  // 1 ms; the 0.125-1 g abdominal-wall nodes keep their 200 N/m). Damping is scaled alike. Backward
+  // Euler damps the swing within its own step (it cannot overshoot), so implicit tissues keep
+  // theirs.
+  if (contacts.empty() || !(h > 0.0)) return;
+  constexpr double kQuarterTurn2 = 2.4674011002723395;  // (pi/2)^2
+  const double k_per_kg = kQuarterTurn2 / (h * h);      // N/m per kg of node mass
+  for (const detail::ContactRecord& c : contacts)
+    tissues[static_cast<std::size_t>(c.tissue)].contact_k[static_cast<std::size_t>(c.node)] +=
+        c.spring.stiffness;
+  for (detail::ContactRecord& c : contacts) {
+    detail::TissueRuntime& t = tissues[static_cast<std::size_t>(c.tissue)];
+    const std::size_t n = static_cast<std::size_t>(c.node);
+    const double k_sum = t.contact_k[n];
+    const double k_max = t.model.node_mass[n] * k_per_kg;
+    if (t.settings.integrator != Integrator::kImplicitEuler &&
+        t.model.node_kind[n] == NodeKind::kFree && k_max > 0.0 && k_sum > k_max) {
+      const double scale = k_max / k_sum;
+      c.spring.stiffness *= scale;
+      c.spring.damping *= scale;
+    }
+    t.attachments.push_back(c.spring);
+  }
+  for (const detail::ContactRecord& c : contacts)
+    tissues[static_cast<std::size_t>(c.tissue)].contact_k[static_cast<std::size_t>(c.node)] = 0.0;
 }
 
 namespace {

@@ -222,6 +222,7 @@ Result<World> create_world(WorldDef def) {
     // could slip through
     t.node_radius = edge_n > 0 ? 0.4 * edge_sum / static_cast<double>(edge_n) : 0.001;
     t.held.assign(on.size(), 0);
+    t.contact_k.assign(on.size(), 0.0);
     t.sample_pos.resize(t.surface_nodes.size() + t.model.surface_triangles.size());
     t.sample_normal.resize(t.sample_pos.size());
     t.node_sample.assign(on.size(), -1);

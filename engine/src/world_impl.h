@@ -101,6 +101,7 @@ struct TissueRuntime {
   std::unique_ptr<NodeTree> tree = std::make_unique<NodeTree>();  // heap: btDbvt is not movable
   std::vector<Attachment> attachments;      // rebuilt every sub-step (capacity kept)
   std::vector<std::uint8_t> held;           // (nnode) number of jaws holding the node
+  std::vector<double> contact_k;            // (nnode) N/m, scratch: summed contact stiffness
   std::vector<double> spring_strain;        // (nspring) after the last step
   std::vector<std::uint8_t> spring_over;    // (nspring) strain above tear_strain (event fired)
   std::vector<float> spring_over_time;      // (nspring) s, time the strain has been above it
@@ -202,6 +203,7 @@ struct World::Impl {
   void update_grasps_at_step_start();
   void build_substep_attachments(double h);
   void detect_contacts(double h);
+  void cap_contact_stiffness(double h);
   void accumulate_instrument_forces();
   void update_strain_and_events(double dt);
 };

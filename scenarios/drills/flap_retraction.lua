@@ -211,11 +211,11 @@ trajectory "novice" {
     { t = 6.1, tip = { 0.0, 0.021, 0.0035 }, jaw = "closed" },
     { t = 6.5, tip = { 0.012, 0.0, 0.035 }, jaw = "closed" },
     { t = 6.9, tip = { -0.012, -0.02, 0.05 }, jaw = "closed" },
-    { t = 7.4, tip = { 0.0, -0.085, 0.004 }, jaw = "closed" },  -- over-retracts: beyond the flap's reach
-    { t = 8.0, tip = { 0.01, -0.065, 0.02 }, jaw = "closed" },
-    { t = 8.6, tip = { -0.008, -0.075, 0.008 }, jaw = "closed" },
-    { t = 13.0, tip = { 0.0, -0.07, 0.012 }, jaw = "closed" },
-    { t = 13.4, tip = { 0.0, -0.07, 0.012 } },
+    { t = 7.4, tip = { 0.0, -0.105, 0.004 }, jaw = "closed" },  -- over-retracts: stretches the flap past its tear limit
+    { t = 8.0, tip = { 0.01, -0.095, 0.02 }, jaw = "closed" },
+    { t = 8.6, tip = { -0.008, -0.10, 0.008 }, jaw = "closed" },
+    { t = 13.0, tip = { 0.0, -0.095, 0.012 }, jaw = "closed" },
+    { t = 13.4, tip = { 0.0, -0.095, 0.012 } },
     { t = 14.4, tip = { 0.03, 0.0, 0.05 } },
   },
 }

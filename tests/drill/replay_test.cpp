@@ -3,12 +3,10 @@
 // recomputed. Tolerance: relative 1e-3 with an absolute floor of 1e-6 (the stored tool positions
 // are float32, about 4 nm here, so the replayed inputs differ from the original by that much).
 //
-// The recorded run stops at 7.0 s (reach, grasp, retract and most of the hold): from 7.40 s on the
-// full expert run has the jaws chattering in and out of contact with the flap every millisecond,
-// and there a 4 nm change of the input (exactly the float32 rounding) makes one peritoneum spring
-// cross its strain limit at 7.434 s, so the full run is not reproducible from float32 samples. A
-// replay from the exact double inputs reproduces the full run bit for bit (checked by hand while
-// writing this test); the sensitivity belongs to the drill's contact, not to the replay.
+// The whole session is compared, release included. Until the contact stiffness of light explicit
+// nodes was held to their collision sub-step (contact.cpp), a contact spring on one 12.5 mg sheet
+// node under the closed jaws grew into a tear at 7.434 s of the replay from that 4 nm change alone,
+// so this test stopped at 7 s; path_jitter_test.cpp covers that sensitivity directly.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -28,7 +26,6 @@ TEST_CASE("drill replay: the replayed expert session reproduces the stored metri
   lua::SessionResult original;
   {
     lua::LoadResult r = drill_test::load_drill();
-    r.scenario->info.duration = 7.0;  // see the note at the top
     lua::SessionOptions o;
     o.device = "scripted:expert";
     o.trainee = "expert";
@@ -40,9 +37,9 @@ TEST_CASE("drill replay: the replayed expert session reproduces the stored metri
     original = res.value();
   }
   REQUIRE(original.session_id > 0);
-  REQUIRE(original.sim_time == Approx(7.0).margin(1e-6));
-  REQUIRE(original.steps.size() >= 4);
-  REQUIRE(original.steps[2].completed);  // the flap was grasped and retracted
+  REQUIRE(original.outcome == "completed");
+  REQUIRE(original.steps.size() == 5);
+  for (const auto& s : original.steps) REQUIRE(s.completed);  // reach, grasp, retract, hold, release
 
   lua::LoadResult r = drill_test::load_drill();
   lua::ReplayOptions ro;

@@ -47,12 +47,16 @@ TEST_CASE("drill: the novice fails, and the result names why", "[lua][drill]") {
   CHECK_FALSE(res.passed);
   CHECK(res.score < 70.0);
   // the reasons name the novice's faults: the missed grasp, the excess force, the long path and the
-  // torn flap from over-retracting (a critical error)
+  // torn flap. It over-retracts the flap edge to y = -0.105 m, which stretches the sheet past the
+  // 0.4 tear limit (its earlier path to -0.085 m reached only about 0.27 strain; the tear it used
+  // to score there came from contact chatter of a light sheet node, see engine/src/contact.cpp)
   CHECK(contains(reasons, "missed grasps 1 count"));
   CHECK(contains(reasons, "peak force"));
   CHECK(contains(reasons, "path length"));
   CHECK(contains(reasons, "critical error: the peritoneum tore"));
   CHECK(contains(reasons, "below the pass mark 70"));
+  for (const auto& l : res.score_lines)
+    if (l.label == "peak force") CHECK(l.value > 2.5);  // above the drill's force threshold
   CHECK(res.outcome == "failed");
 }
 
