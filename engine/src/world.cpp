@@ -77,6 +77,10 @@ Result<World> create_world(WorldDef def) {
       return obj_error("tissue", td.name, i, "model: " + r.error().message());
     if (td.settings.substeps < 1) return obj_error("tissue", td.name, i, "settings.substeps must be >= 1");
     if (!std::isfinite(td.gravity_scale)) return obj_error("tissue", td.name, i, "gravity_scale must be finite");
+    if (td.display_color[0] >= 0.0f)
+      for (float c : td.display_color)
+        if (!(c >= 0.0f && c <= 1.0f))
+          return obj_error("tissue", td.name, i, "display_color components must be in [0, 1]");
     if (!non_negative(td.contact_stiffness)) return obj_error("tissue", td.name, i, "contact_stiffness must be >= 0");
     if (!non_negative(td.contact_damping)) return obj_error("tissue", td.name, i, "contact_damping must be >= 0");
     if (!non_negative(td.contact_margin)) return obj_error("tissue", td.name, i, "contact_margin must be >= 0");
@@ -189,6 +193,7 @@ Result<World> create_world(WorldDef def) {
     t.use_guard = td.guard;
     t.guard_settings = td.guard_settings;
     t.gravity_scale = td.gravity_scale;
+    for (int c = 0; c < 3; ++c) t.display_color[c] = td.display_color[c];
     t.collide = td.collide;
     t.contact_stiffness = td.contact_stiffness;
     t.contact_damping = td.contact_damping;
@@ -610,6 +615,7 @@ void World::fill_render_snapshot(RenderSnapshot& out) const {
     if (s.triangles.size() != t.model.surface_triangles.size())
       s.triangles.assign(t.model.surface_triangles.begin(), t.model.surface_triangles.end());
     s.node_strain.assign(t.node_strain.begin(), t.node_strain.end());
+    for (int c = 0; c < 3; ++c) s.display_color[c] = t.display_color[c];
   }
   out.instruments.resize(w.instruments.size());
   for (std::size_t i = 0; i < w.instruments.size(); ++i) {

@@ -34,6 +34,7 @@ std::vector<DeclSpec> make_specs() {
         {"integrator", "string", false, "time integrator (default \"symplectic-euler\")"},
         {"substeps", "integer", false, "integrator sub-steps per collision sub-step (default 1)"},
         {"gravity_scale", "number", false, "multiplies the scene gravity (default 1)"},
+        {"color", "vec3", false, "display colour {r, g, b} in [0, 1] (default: chosen from the name)"},
         {"collide", "boolean", false, "instruments collide with this tissue (default true)"},
         {"contact_stiffness", "number", false, "N/m per contacting node"},
         {"contact_damping", "number", false, "N*s/m per contacting node"},

@@ -162,3 +162,22 @@ TEST_CASE("check: parameterization warnings reach the author with file and line"
   REQUIRE(q.ok());
   CHECK(q.warnings.empty());
 }
+
+TEST_CASE("check: a tissue colour reaches the world definition; a bad one names its line", "[lua][check]") {
+  LoadResult r = test::load(
+      "scenario { name = 'x' }\n"
+      "tissue 'wall' { material = 'abdominal-wall', model = 'wang-ch7', color = { 0.8, 0.2, 0.1 }, cubic = { nx = 3, ny = 3, nz = 2, spacing = 0.01 } }\n"
+      "step 's' { instruction = 'i', done = function() return true end }\n");
+  INFO(test::all_problems(r));
+  REQUIRE(r.ok());
+  const auto& t = r.scenario->world.tissues.at(0);
+  CHECK(t.display_color[0] == Approx(0.8f));
+  CHECK(t.display_color[1] == Approx(0.2f));
+  CHECK(t.display_color[2] == Approx(0.1f));
+  LoadResult bad = test::load(
+      "scenario { name = 'x' }\n"
+      "step 's' { instruction = 'i', done = function() return true end }\n"
+      "tissue 'wall' { material = 'abdominal-wall', model = 'wang-ch7', color = { 255, 0, 0 }, cubic = { nx = 3, ny = 3, nz = 2, spacing = 0.01 } }\n");
+  REQUIRE_FALSE(bad.ok());
+  CHECK(contains(test::all_problems(bad), "t.lua:3: tissue 'wall': color components must be in [0, 1]"));
+}

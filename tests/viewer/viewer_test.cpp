@@ -207,6 +207,29 @@ TEST_CASE("snapshot of the drill at rest is not blank and has tissue and instrum
   CHECK(std::abs(c[1] - c[2]) < 20);
 }
 
+TEST_CASE("a tissue's display colour from the scenario replaces the one chosen from its name", "[viewer]") {
+  auto s = load_flap();
+  ViewFrame f = frame_of(*s, 0.0);
+  REQUIRE(f.snapshot.tissues.size() == 2);
+  REQUIRE(f.snapshot.tissues[1].name == "peritoneum");
+  const double green[3] = {0.15, 0.75, 0.25};
+  for (int c = 0; c < 3; ++c) f.snapshot.tissues[1].display_color[c] = static_cast<float>(green[c]);
+  ViewOptions o = small();
+  o.hud = false;
+  SceneRenderer r(o);
+  r.render(f);
+  const Image img = r.capture();
+  double peri_rgb[3];
+  tissue_colour("peritoneum", 1, peri_rgb);
+  double x = 0, y = 0;
+  REQUIRE(r.world_to_pixel(Vec3{-0.01, -0.005, 0.0005}, &x, &y));  // the middle of the sheet
+  std::uint8_t c[3];
+  patch_mean(img, x, y, 2, c);
+  INFO("pixel (" << x << ", " << y << ") = " << int(c[0]) << "," << int(c[1]) << "," << int(c[2]));
+  CHECK(chroma_distance(c, green) < 0.06);
+  CHECK(chroma_distance(c, green) < chroma_distance(c, peri_rgb));
+}
+
 TEST_CASE("regions are drawn only when asked and in their colours", "[viewer]") {
   auto s = load_flap();
   ViewFrame f = frame_of(*s, 0.0);

@@ -216,3 +216,25 @@ TEST_CASE("determinism: the same inputs give the same state hash") {
   CHECK(h1 == run(0.0));
   CHECK(h1 != run(1e-4));
 }
+
+TEST_CASE("tissue display colours: checked at creation and carried to the render snapshot") {
+  {
+    WorldDef d = two_tissue_def();
+    d.tissues[0].display_color[0] = 0.5f;
+    d.tissues[0].display_color[1] = 1.5f;  // out of range
+    d.tissues[0].display_color[2] = 0.5f;
+    CHECK(error_of(std::move(d)).find("display_color components must be in [0, 1]") != std::string::npos);
+  }
+  WorldDef d = two_tissue_def();
+  d.tissues[1].display_color[0] = 0.2f;
+  d.tissues[1].display_color[1] = 0.6f;
+  d.tissues[1].display_color[2] = 0.9f;
+  World world = trocar::test::make_world(std::move(d));
+  RenderSnapshot snap;
+  world.fill_render_snapshot(snap);
+  REQUIRE(snap.tissues.size() == 2);
+  CHECK(snap.tissues[0].display_color[0] < 0.0f);  // unset: the viewer chooses
+  CHECK(snap.tissues[1].display_color[0] == 0.2f);
+  CHECK(snap.tissues[1].display_color[1] == 0.6f);
+  CHECK(snap.tissues[1].display_color[2] == 0.9f);
+}

@@ -19,6 +19,7 @@ struct TissueSnapshot {
   std::vector<Vec3> pos;                 // (nnode) m, current node positions
   std::vector<Triangle> triangles;       // (ntri) surface triangles (static; copied on first fill)
   std::vector<float> node_strain;        // (nnode) max |strain| of the springs at each node, for colouring
+  float display_color[3] = {-1.0f, -1.0f, -1.0f};  // TissueDef::display_color (negative: unset)
 };
 
 struct InstrumentSnapshot {

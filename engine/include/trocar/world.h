@@ -87,6 +87,9 @@ struct TissueDef {
                                     // passes the collision sub-step)
   double gravity_scale = 1.0;       // multiplies WorldDef::gravity for this tissue (0 = weightless,
                                     // e.g. a sheet whose weight is carried by unmodelled tissue)
+  /// Display colour for viewers, RGB in [0, 1]; a negative first component (the default) leaves
+  /// the choice to the viewer (Trocar's picks one from the tissue's name). Not used by the physics.
+  float display_color[3] = {-1.0f, -1.0f, -1.0f};
   bool collide = true;              // instruments collide with this tissue's surface nodes
   double contact_stiffness = 200.0; // N/m per contacting node (penalty spring)
   double contact_damping = 0.02;    // N*s/m per contacting node

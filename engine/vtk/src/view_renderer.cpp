@@ -202,7 +202,11 @@ void SceneRenderer::Impl::build(const ViewFrame& f) {
   const RenderSnapshot& s = f.snapshot;
   for (std::size_t i = 0; i < s.tissues.size(); ++i) {
     TissueActor t;
-    tissue_colour(s.tissues[i].name, static_cast<int>(i), t.rgb);
+    if (s.tissues[i].display_color[0] >= 0.0f) {
+      for (int c = 0; c < 3; ++c) t.rgb[c] = s.tissues[i].display_color[c];
+    } else {
+      tissue_colour(s.tissues[i].name, static_cast<int>(i), t.rgb);
+    }
     t.points = Ptr<vtkPoints>::New();
     t.points->SetDataTypeToDouble();
     t.poly = Ptr<vtkPolyData>::New();
