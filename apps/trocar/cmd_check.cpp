@@ -33,9 +33,9 @@ int run_check(const std::vector<std::string>& argv) {
     return kExitFailure;
   }
   if (!args.has("--quiet")) {
-    for (const auto& w : r.warnings) {
-      const std::string at = w.line > 0 ? w.file + ":" + std::to_string(w.line) : w.file;
-      std::printf("%s: warning: %s\n", at.c_str(), w.message.c_str());
+    for (trocar::lua::Problem w : r.warnings) {
+      w.message = "warning: " + w.message;
+      std::printf("%s\n", w.text().c_str());
     }
     const auto& s = *r.scenario;
     std::size_t nodes = 0;

@@ -32,6 +32,21 @@ decltype(auto) with_element_size(const FemModel& m, Fn&& fn) {
   return fn(std::integral_constant<int, 4>{});
 }
 
+// ---- geometry shared by the 4- and 10-node builders (fem_model.cpp) ----
+
+/// Signed volume of the tet (a, b, c, d), m^3 (positive when (b-a, c-a, d-a) is right-handed).
+double signed_volume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
+/// Rest gradients of the four linear shape functions of a tet of positive `volume` (1/m).
+std::array<Vec3, 4> shape_gradients(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d,
+                                    double volume);
+/// A model with its name, material, Lame constants and free, massless rest nodes; no elements yet.
+FemModel model_with_nodes(const std::vector<Vec3>& nodes, const Material& material,
+                          const std::string& name);
+/// Length of the diagonal of the nodes' bounding box, m (the scale of the zero-volume test).
+double bbox_diagonal(const std::vector<Vec3>& nodes);
+/// Faces that belong to exactly one tet, oriented outward (corner indices).
+std::vector<Triangle> boundary_faces(const std::vector<Tetrahedron>& tets);
+
 /// Deformation gradient of element e (linear: the constant F; quadratic: F at the centroid).
 Eigen::Matrix3d deformation_gradient(const FemModel& m, std::size_t e, std::span<const Vec3> pos);
 /// Rotation of the polar decomposition of F (SVD, reflection fixed so det R = +1).

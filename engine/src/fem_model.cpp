@@ -4,11 +4,12 @@
 #include <cmath>
 #include <string>
 
+#include "fem_internal.h"
 #include "trocar/fem.h"
 
 namespace trocar {
 
-namespace {
+namespace fem_detail {
 
 double signed_volume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   return dot(b - a, cross(c - a, d - a)) / 6.0;
@@ -27,7 +28,66 @@ std::array<Vec3, 4> shape_gradients(const Vec3& a, const Vec3& b, const Vec3& c,
   return g;
 }
 
-}  // namespace
+FemModel model_with_nodes(const std::vector<Vec3>& nodes, const Material& material,
+                          const std::string& name) {
+  FemModel m;
+  m.name = name;
+  m.material = material;
+  const double E = material.young_modulus, nu = material.poisson_ratio;
+  m.lambda = E * nu / ((1.0 + nu) * (1.0 - 2.0 * nu));
+  m.mu = E / (2.0 * (1.0 + nu));
+  m.node_rest_pos = nodes;
+  m.node_mass.assign(nodes.size(), 0.0);
+  m.node_kind.assign(nodes.size(), NodeKind::kFree);
+  m.node_fixed_axes.assign(nodes.size(), 0);
+  return m;
+}
+
+double bbox_diagonal(const std::vector<Vec3>& nodes) {
+  Vec3 lo = nodes[0], hi = nodes[0];
+  for (const Vec3& p : nodes) {
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], p[k]);
+      hi[k] = std::max(hi[k], p[k]);
+    }
+  }
+  return norm(hi - lo);
+}
+
+std::vector<Triangle> boundary_faces(const std::vector<Tetrahedron>& tets) {
+  struct Face {
+    std::array<std::int32_t, 3> key;
+    Triangle tri;
+  };
+  std::vector<Face> faces;
+  faces.reserve(tets.size() * 4);
+  static const int kFaceOf[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
+  for (const Tetrahedron& t : tets) {
+    for (const auto& fo : kFaceOf) {
+      Face f;
+      f.tri = Triangle{{t.v[fo[0]], t.v[fo[1]], t.v[fo[2]]}};
+      f.key = {f.tri.v[0], f.tri.v[1], f.tri.v[2]};
+      std::sort(f.key.begin(), f.key.end());
+      faces.push_back(f);
+    }
+  }
+  std::sort(faces.begin(), faces.end(), [](const Face& a, const Face& b) { return a.key < b.key; });
+  std::vector<Triangle> out;
+  for (std::size_t i = 0; i < faces.size();) {
+    std::size_t j = i + 1;
+    while (j < faces.size() && faces[j].key == faces[i].key) ++j;
+    if (j - i == 1) out.push_back(faces[i].tri);
+    i = j;
+  }
+  return out;
+}
+
+}  // namespace fem_detail
+
+using fem_detail::bbox_diagonal;
+using fem_detail::boundary_faces;
+using fem_detail::shape_gradients;
+using fem_detail::signed_volume;
 
 const char* fem_formulation_name(FemFormulation f) {
   return f == FemFormulation::kLinear ? "linear" : "corotational";
@@ -49,30 +109,14 @@ Result<FemModel> build_fem_model(const std::vector<Vec3>& nodes,
   for (std::size_t i = 0; i < nodes.size(); ++i) {
     if (!is_finite(nodes[i])) return make_error(name, "node " + std::to_string(i) + " is not finite");
   }
-  FemModel m;
-  m.name = name;
-  m.material = material;
-  const double E = material.young_modulus, nu = material.poisson_ratio;
-  m.lambda = E * nu / ((1.0 + nu) * (1.0 - 2.0 * nu));
-  m.mu = E / (2.0 * (1.0 + nu));
-  m.node_rest_pos = nodes;
-  m.node_mass.assign(nodes.size(), 0.0);
-  m.node_kind.assign(nodes.size(), NodeKind::kFree);
-  m.node_fixed_axes.assign(nodes.size(), 0);
+  FemModel m = fem_detail::model_with_nodes(nodes, material, name);
   m.tets = tets;
   m.tet_volume.resize(tets.size());
   m.tet_grad.resize(tets.size());
   m.tet_stiffness.resize(tets.size());
 
   // Scale for the degenerate-volume test: a tet far thinner than the mesh is an error.
-  double bbox = 0.0;
-  {
-    Vec3 lo = nodes[0], hi = nodes[0];
-    for (const Vec3& p : nodes) {
-      for (int k = 0; k < 3; ++k) { lo[k] = std::min(lo[k], p[k]); hi[k] = std::max(hi[k], p[k]); }
-    }
-    bbox = norm(hi - lo);
-  }
+  const double bbox = bbox_diagonal(nodes);
   for (std::size_t e = 0; e < m.tets.size(); ++e) {
     Tetrahedron& t = m.tets[e];
     for (int k = 0; k < 4; ++k) {
@@ -110,27 +154,7 @@ Result<FemModel> build_fem_model(const std::vector<Vec3>& nodes,
     m.node_kind[f] = NodeKind::kPinned;
   }
 
-  // Boundary faces: faces that belong to exactly one tet, oriented outward.
-  struct Face { std::array<std::int32_t, 3> key; Triangle tri; };
-  std::vector<Face> faces;
-  faces.reserve(m.tets.size() * 4);
-  static const int kFaceOf[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
-  for (const Tetrahedron& t : m.tets) {
-    for (const auto& fo : kFaceOf) {
-      Face f;
-      f.tri = Triangle{{t.v[fo[0]], t.v[fo[1]], t.v[fo[2]]}};
-      f.key = {f.tri.v[0], f.tri.v[1], f.tri.v[2]};
-      std::sort(f.key.begin(), f.key.end());
-      faces.push_back(f);
-    }
-  }
-  std::sort(faces.begin(), faces.end(), [](const Face& a, const Face& b) { return a.key < b.key; });
-  for (std::size_t i = 0; i < faces.size();) {
-    std::size_t j = i + 1;
-    while (j < faces.size() && faces[j].key == faces[i].key) ++j;
-    if (j - i == 1) m.surface_triangles.push_back(faces[i].tri);
-    i = j;
-  }
+  m.surface_triangles = boundary_faces(m.tets);  // outward
   return m;
 }
 

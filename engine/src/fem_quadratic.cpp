@@ -14,7 +14,8 @@ namespace fem_detail {
 
 namespace {
 
-// Corner pairs of the six T10 edges in the order of the mid-edge entries 4..9 (VTK order).
+// Corner pairs of the six T10 edges in the order of the mid-edge entries 4..9 (VTK order); used
+// by the shape functions and the builders below.
 constexpr int kEdge[6][2] = {{0, 1}, {1, 2}, {2, 0}, {0, 3}, {1, 3}, {2, 3}};
 
 // 4-point rule: barycentric coordinates (5 + 3 sqrt5)/20 and (5 - sqrt5)/20
@@ -92,23 +93,6 @@ using fem_detail::TetQuadPoint;
 
 namespace {
 
-constexpr int kEdgeOf[6][2] = {{0, 1}, {1, 2}, {2, 0}, {0, 3}, {1, 3}, {2, 3}};
-
-double signed_volume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
-  return dot(b - a, cross(c - a, d - a)) / 6.0;
-}
-
-std::array<Vec3, 4> corner_gradients(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d,
-                                     double volume) {
-  const double s = 1.0 / (6.0 * volume);
-  std::array<Vec3, 4> g;
-  g[1] = cross(c - a, d - a) * s;
-  g[2] = cross(d - a, b - a) * s;
-  g[3] = cross(b - a, c - a) * s;
-  g[0] = -(g[1] + g[2] + g[3]);
-  return g;
-}
-
 // Element integrals of one T10: stiffness, volume, HRZ mass shares, centroid gradients. Returns
 // false if det J <= 0 at a point of the 15-point rule (or of the stiffness rule).
 bool integrate_t10(const FemModel& m, const std::array<std::int32_t, 10>& t,
@@ -120,8 +104,8 @@ bool integrate_t10(const FemModel& m, const std::array<std::int32_t, 10>& t,
   // exact. Curved ones (boundary mid-edge nodes moved) have a rational integrand: 15 points.
   bool straight = true;
   for (int k = 0; k < 6; ++k) {
-    const Vec3& a = *X[kEdgeOf[k][0]];
-    const Vec3& b = *X[kEdgeOf[k][1]];
+    const Vec3& a = *X[fem_detail::kEdge[k][0]];
+    const Vec3& b = *X[fem_detail::kEdge[k][1]];
     if (norm(*X[4 + k] - (a + b) * 0.5) > 1e-12 * norm(b - a)) straight = false;
   }
   // volume, HRZ diagonal and the Jacobian check on the 15-point rule
@@ -130,10 +114,7 @@ bool integrate_t10(const FemModel& m, const std::array<std::int32_t, 10>& t,
   for (const TetQuadPoint& q : fem_detail::tet_rule15()) {
     double dN[10][3];
     fem_detail::t10_shape_derivatives(q.L, dN);
-    Eigen::Matrix3d J = Eigen::Matrix3d::Zero();
-    for (int i = 0; i < 10; ++i)
-      for (int a = 0; a < 3; ++a)
-        for (int k = 0; k < 3; ++k) J(a, k) += (*X[i])[a] * dN[i][k];
+    const Eigen::Matrix3d J = fem_detail::t10_jacobian(X, dN);
     const double det = J.determinant();
     if (!(det > 0.0) || !std::isfinite(det)) return false;
     const double dv = q.w * det / 6.0;  // reference tet volume 1/6
@@ -156,10 +137,7 @@ bool integrate_t10(const FemModel& m, const std::array<std::int32_t, 10>& t,
   for (const TetQuadPoint& q : rule) {
     double dN[10][3];
     fem_detail::t10_shape_derivatives(q.L, dN);
-    Eigen::Matrix3d J = Eigen::Matrix3d::Zero();
-    for (int i = 0; i < 10; ++i)
-      for (int a = 0; a < 3; ++a)
-        for (int k = 0; k < 3; ++k) J(a, k) += (*X[i])[a] * dN[i][k];
+    const Eigen::Matrix3d J = fem_detail::t10_jacobian(X, dN);
     const double det = J.determinant();
     if (!(det > 0.0)) return false;
     const Eigen::Matrix3d Jinv = J.inverse();
@@ -185,10 +163,7 @@ bool integrate_t10(const FemModel& m, const std::array<std::int32_t, 10>& t,
     const double Lc[4] = {0.25, 0.25, 0.25, 0.25};
     double dN[10][3];
     fem_detail::t10_shape_derivatives(Lc, dN);
-    Eigen::Matrix3d J = Eigen::Matrix3d::Zero();
-    for (int i = 0; i < 10; ++i)
-      for (int a = 0; a < 3; ++a)
-        for (int k = 0; k < 3; ++k) J(a, k) += (*X[i])[a] * dN[i][k];
+    const Eigen::Matrix3d J = fem_detail::t10_jacobian(X, dN);
     if (!(J.determinant() > 0.0)) return false;
     const Eigen::Matrix3d Jinv = J.inverse();
     for (int i = 0; i < 10; ++i)
@@ -199,44 +174,6 @@ bool integrate_t10(const FemModel& m, const std::array<std::int32_t, 10>& t,
   return true;
 }
 
-std::vector<Triangle> boundary_faces(const std::vector<Tetrahedron>& tets) {
-  struct Face {
-    std::array<std::int32_t, 3> key;
-    Triangle tri;
-  };
-  std::vector<Face> faces;
-  faces.reserve(tets.size() * 4);
-  static const int kFaceOf[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
-  for (const Tetrahedron& t : tets) {
-    for (const auto& fo : kFaceOf) {
-      Face f;
-      f.tri = Triangle{{t.v[fo[0]], t.v[fo[1]], t.v[fo[2]]}};
-      f.key = {f.tri.v[0], f.tri.v[1], f.tri.v[2]};
-      std::sort(f.key.begin(), f.key.end());
-      faces.push_back(f);
-    }
-  }
-  std::sort(faces.begin(), faces.end(), [](const Face& a, const Face& b) { return a.key < b.key; });
-  std::vector<Triangle> out;
-  for (std::size_t i = 0; i < faces.size();) {
-    std::size_t j = i + 1;
-    while (j < faces.size() && faces[j].key == faces[i].key) ++j;
-    if (j - i == 1) out.push_back(faces[i].tri);
-    i = j;
-  }
-  return out;
-}
-
-double bbox_diagonal(const std::vector<Vec3>& nodes) {
-  Vec3 lo = nodes[0], hi = nodes[0];
-  for (const Vec3& p : nodes) {
-    for (int k = 0; k < 3; ++k) {
-      lo[k] = std::min(lo[k], p[k]);
-      hi[k] = std::max(hi[k], p[k]);
-    }
-  }
-  return norm(hi - lo);
-}
 
 }  // namespace
 
@@ -253,17 +190,8 @@ Result<FemModel> build_fem_model_t10(const std::vector<Vec3>& nodes,
     if (!is_finite(nodes[i]))
       return make_error(name, "node " + std::to_string(i) + " is not finite");
   }
-  FemModel m;
-  m.name = name;
-  m.material = material;
+  FemModel m = fem_detail::model_with_nodes(nodes, material, name);
   m.element_order = FemElementOrder::kQuadratic;
-  const double E = material.young_modulus, nu = material.poisson_ratio;
-  m.lambda = E * nu / ((1.0 + nu) * (1.0 - 2.0 * nu));
-  m.mu = E / (2.0 * (1.0 + nu));
-  m.node_rest_pos = nodes;
-  m.node_mass.assign(nodes.size(), 0.0);
-  m.node_kind.assign(nodes.size(), NodeKind::kFree);
-  m.node_fixed_axes.assign(nodes.size(), 0);
   m.tet10 = tets10;
   const std::size_t ne = tets10.size();
   m.tets.resize(ne);
@@ -271,7 +199,7 @@ Result<FemModel> build_fem_model_t10(const std::vector<Vec3>& nodes,
   m.tet_grad.resize(ne);
   m.tet10_stiffness.resize(ne);
   m.tet10_centroid_grad.resize(ne);
-  const double bbox = bbox_diagonal(nodes);
+  const double bbox = fem_detail::bbox_diagonal(nodes);
   for (std::size_t e = 0; e < ne; ++e) {
     auto& t = m.tet10[e];
     for (int k = 0; k < 10; ++k) {
@@ -279,7 +207,7 @@ Result<FemModel> build_fem_model_t10(const std::vector<Vec3>& nodes,
         return make_error(name, "tetrahedron " + std::to_string(e) + " has a bad node index");
       }
     }
-    double vol = signed_volume(nodes[t[0]], nodes[t[1]], nodes[t[2]], nodes[t[3]]);
+    double vol = fem_detail::signed_volume(nodes[t[0]], nodes[t[1]], nodes[t[2]], nodes[t[3]]);
     if (vol < 0.0) {
       // swapping corners 2 and 3 maps the edges 12 <-> 13 and 20 <-> 03 (entries 5 <-> 8, 6 <-> 7)
       std::swap(t[2], t[3]);
@@ -291,13 +219,14 @@ Result<FemModel> build_fem_model_t10(const std::vector<Vec3>& nodes,
       return make_error(name, "tetrahedron " + std::to_string(e) + " has zero volume");
     }
     m.tets[e] = Tetrahedron{{t[0], t[1], t[2], t[3]}};
-    m.tet_grad[e] = corner_gradients(nodes[t[0]], nodes[t[1]], nodes[t[2]], nodes[t[3]], vol);
+    m.tet_grad[e] =
+        fem_detail::shape_gradients(nodes[t[0]], nodes[t[1]], nodes[t[2]], nodes[t[3]], vol);
   }
   // edge -> mid-edge node, shared by all elements around the edge
   m.edge_nodes.reserve(ne * 6);
   for (const auto& t : m.tet10) {
     for (int k = 0; k < 6; ++k) {
-      const std::int32_t a = t[kEdgeOf[k][0]], b = t[kEdgeOf[k][1]];
+      const std::int32_t a = t[fem_detail::kEdge[k][0]], b = t[fem_detail::kEdge[k][1]];
       m.edge_nodes.push_back({std::min(a, b), std::max(a, b), t[4 + k]});
     }
   }
@@ -336,7 +265,7 @@ Result<FemModel> build_fem_model_t10(const std::vector<Vec3>& nodes,
       return make_error(name, "fixed node " + std::to_string(f) + " out of range");
     m.node_kind[f] = NodeKind::kPinned;
   }
-  m.surface_triangles = boundary_faces(m.tets);
+  m.surface_triangles = fem_detail::boundary_faces(m.tets);
   return m;
 }
 
@@ -362,7 +291,8 @@ Result<FemModel> build_fem_model_quadratic(const std::vector<Vec3>& nodes,
       }
     }
     // orient the corners first, so the mid-edge entries are generated in the final order
-    if (signed_volume(nodes[t.v[0]], nodes[t.v[1]], nodes[t.v[2]], nodes[t.v[3]]) < 0.0) {
+    if (fem_detail::signed_volume(nodes[t.v[0]], nodes[t.v[1]], nodes[t.v[2]], nodes[t.v[3]]) <
+        0.0) {
       std::swap(t.v[2], t.v[3]);
     }
   }
@@ -376,7 +306,7 @@ Result<FemModel> build_fem_model_quadratic(const std::vector<Vec3>& nodes,
   std::vector<std::pair<std::int32_t, std::int32_t>> edges;
   edges.reserve(corner.size() * 6);
   for (const Tetrahedron& t : corner)
-    for (const auto& ed : kEdgeOf) {
+    for (const auto& ed : fem_detail::kEdge) {
       const std::int32_t a = t.v[ed[0]], b = t.v[ed[1]];
       edges.emplace_back(std::min(a, b), std::max(a, b));
     }
@@ -388,7 +318,7 @@ Result<FemModel> build_fem_model_quadratic(const std::vector<Vec3>& nodes,
                                      edges.begin());
   };
   std::vector<bool> boundary_edge(edges.size(), false);
-  for (const Triangle& f : boundary_faces(corner))
+  for (const Triangle& f : fem_detail::boundary_faces(corner))
     for (int k = 0; k < 3; ++k) boundary_edge[edge_index(f.v[k], f.v[(k + 1) % 3])] = true;
 
   std::vector<Vec3> all = nodes;
@@ -416,7 +346,7 @@ Result<FemModel> build_fem_model_quadratic(const std::vector<Vec3>& nodes,
     const Tetrahedron& t = corner[e];
     for (int k = 0; k < 4; ++k) t10[e][k] = t.v[k];
     for (int k = 0; k < 6; ++k)
-      t10[e][4 + k] = nn + edge_index(t.v[kEdgeOf[k][0]], t.v[kEdgeOf[k][1]]);
+      t10[e][4 + k] = nn + edge_index(t.v[fem_detail::kEdge[k][0]], t.v[fem_detail::kEdge[k][1]]);
   }
   return build_fem_model_t10(all, t10, material, fixed, name);
 }

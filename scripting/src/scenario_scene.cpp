@@ -379,13 +379,11 @@ void read_scene(lua_State* L, const std::vector<Decl>& decls, SceneContext& ctx,
                                 integrator_names()));
     td.settings.substeps = static_cast<int>(r.integer("substeps", 1, 1, 1000));
     td.gravity_scale = r.number("gravity_scale", 1.0);
-    if (r.has("color")) {
-      const Vec3 c = r.vec3("color", Vec3{-1.0, -1.0, -1.0});
+    // NaN fallback: absent, or not three numbers (vec3() has reported that already)
+    if (const Vec3 c = r.vec3("color", Vec3{NAN, NAN, NAN}); std::isfinite(c.x)) {
       if (c.x >= 0.0 && c.x <= 1.0 && c.y >= 0.0 && c.y <= 1.0 && c.z >= 0.0 && c.z <= 1.0) {
-        td.display_color[0] = static_cast<float>(c.x);
-        td.display_color[1] = static_cast<float>(c.y);
-        td.display_color[2] = static_cast<float>(c.z);
-      } else if (c.x != -1.0 || c.y != -1.0 || c.z != -1.0) {
+        for (int k = 0; k < 3; ++k) td.display_color[k] = static_cast<float>(c[k]);
+      } else {
         r.problem(r.what() + ": color components must be in [0, 1]");
       }
     }

@@ -45,24 +45,7 @@ inline std::vector<trocar::Triangle> faces_on(const trocar::FemModel& model, int
 /// force F along -z spread as a uniform traction over the end face x = L. Returns the mean z
 /// displacement of the end-face nodes (m, negative = down).
 inline double cantilever_tip(double L, double b, double h, int nx, int ny, int nz, double E,
-                             double nu, double F, trocar::FemFormulation f) {
-  const trocar::TetMesh mesh = trocar::build_box_tets(L, b, h, nx, ny, nz);
-  auto model = trocar::build_fem_model(mesh.nodes, mesh.tets, material(E, nu),
-                                       nodes_on(mesh, 0, 0.0), "cantilever");
-  if (!model) return NAN;
-  trocar::FemLoads loads;
-  for (const trocar::Triangle& t : faces_on(*model, 0, L)) {
-    loads.tractions.push_back({t, trocar::Vec3(0.0, 0.0, -F / (b * h)), 0.0});
-  }
-  trocar::FemState s = trocar::make_fem_rest_state(*model);
-  trocar::FemStaticSettings settings;
-  settings.formulation = f;
-  (void)trocar::fem_solve_static(*model, s, loads, settings);
-  double sum = 0.0;
-  const auto tip = nodes_on(mesh, 0, L);
-  for (std::int32_t i : tip) sum += s.pos[i].z - mesh.nodes[i].z;
-  return sum / static_cast<double>(tip.size());
-}
+                             double nu, double F, trocar::FemFormulation f);
 
 /// Nodes of `model` (corners and, for T10, mid-edge nodes) with coordinate `axis` equal to `value`.
 inline std::vector<std::int32_t> model_nodes_on(const trocar::FemModel& model, int axis,
@@ -125,6 +108,12 @@ inline CantileverResult cantilever_run(double L, double b, double h, int nx, int
   r.work_w = work_conjugate(trocar::fem_load_vector(*model, loads), s.pos, model->node_rest_pos);
   r.nodes = model->node_count();
   return r;
+}
+
+inline double cantilever_tip(double L, double b, double h, int nx, int ny, int nz, double E,
+                             double nu, double F, trocar::FemFormulation f) {
+  return -cantilever_run(L, b, h, nx, ny, nz, E, nu, F, f, trocar::FemElementOrder::kLinear)
+              .mean_node_w;
 }
 
 struct TorsionResult {

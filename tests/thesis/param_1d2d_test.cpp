@@ -35,6 +35,32 @@ double stiffness_of(const TissueModel& m, SpringRole role) {
   return NAN;
 }
 
+// nx x ny grid of 1 cm cells with its inner nodes jittered by up to 2 mm (deterministic), split
+// into triangles with alternating diagonals or all the same way.
+Result<TissueModel> jittered_grid(int nx, int ny, bool alternate_diagonals, const char* name) {
+  std::vector<Vec3> nodes;
+  std::vector<Triangle> tris;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const bool inner = i > 0 && j > 0 && i < nx - 1 && j < ny - 1;
+      const double jx = inner ? 0.002 * std::sin(3.1 * i + 1.7 * j) : 0.0;
+      const double jy = inner ? 0.002 * std::cos(2.3 * i - 0.7 * j) : 0.0;
+      nodes.push_back(Vec3{0.01 * i + jx, 0.01 * j + jy, 0.0});
+    }
+  for (int j = 0; j + 1 < ny; ++j)
+    for (int i = 0; i + 1 < nx; ++i) {
+      const int a = j * nx + i, b = a + 1, c = a + nx + 1, d = a + nx;
+      if (!alternate_diagonals || (i + j) % 2 == 0) {
+        tris.push_back(Triangle{{a, b, c}});
+        tris.push_back(Triangle{{a, c, d}});
+      } else {
+        tris.push_back(Triangle{{a, b, d}});
+        tris.push_back(Triangle{{b, c, d}});
+      }
+    }
+  return build_triangle_mesh(nodes, tris, name);
+}
+
 }  // namespace
 
 TEST_CASE("scheme names round-trip", "[thesis][param]") {
@@ -224,28 +250,8 @@ TEST_CASE("Ch. 6 flexion springs: one per interior edge, valence-3 rule", "[thes
 TEST_CASE("2D wang-ch6 on an irregular mesh: hard equilibrium, k >= 0, bending target",
           "[thesis][param]") {
   // jittered 9 x 7 grid, alternating diagonals
-  std::vector<Vec3> nodes;
-  std::vector<Triangle> tris;
   const int nx = 9, ny = 7;
-  for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) {
-      const bool inner = i > 0 && j > 0 && i < nx - 1 && j < ny - 1;
-      const double jx = inner ? 0.002 * std::sin(3.1 * i + 1.7 * j) : 0.0;
-      const double jy = inner ? 0.002 * std::cos(2.3 * i - 0.7 * j) : 0.0;
-      nodes.push_back(Vec3{0.01 * i + jx, 0.01 * j + jy, 0.0});
-    }
-  for (int j = 0; j + 1 < ny; ++j)
-    for (int i = 0; i + 1 < nx; ++i) {
-      const int a = j * nx + i, b = a + 1, c = a + nx + 1, d = a + nx;
-      if ((i + j) % 2 == 0) {
-        tris.push_back(Triangle{{a, b, c}});
-        tris.push_back(Triangle{{a, c, d}});
-      } else {
-        tris.push_back(Triangle{{a, b, d}});
-        tris.push_back(Triangle{{b, c, d}});
-      }
-    }
-  auto model = build_triangle_mesh(nodes, tris, "jittered");
+  auto model = jittered_grid(nx, ny, true, "jittered");
   REQUIRE(model);
   Material m = plate_material();
   auto rep = parameterize(*model, m, Scheme::kWangCh6);
@@ -306,23 +312,7 @@ TEST_CASE("out-of-plane stability of preloaded sheets", "[thesis][param]") {
 
   // wang-ch6 reports the check; weights from the unstable corner of the plate sweep (prestress
   // 0.3, isotropy 1) make this jittered sheet unstable and say so in a warning
-  std::vector<Vec3> nodes;
-  std::vector<Triangle> tris;
-  const int nx = 13, ny = 10;
-  for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) {
-      const bool inner = i > 0 && j > 0 && i < nx - 1 && j < ny - 1;
-      const double jx = inner ? 0.002 * std::sin(3.1 * i + 1.7 * j) : 0.0;
-      const double jy = inner ? 0.002 * std::cos(2.3 * i - 0.7 * j) : 0.0;
-      nodes.push_back(Vec3{0.01 * i + jx, 0.01 * j + jy, 0.0});
-    }
-  for (int j = 0; j + 1 < ny; ++j)
-    for (int i = 0; i + 1 < nx; ++i) {
-      const int a = j * nx + i, b = a + 1, c = a + nx + 1, d = a + nx;
-      tris.push_back(Triangle{{a, b, c}});
-      tris.push_back(Triangle{{a, c, d}});
-    }
-  auto sheet = build_triangle_mesh(nodes, tris, "jittered-sheet");
+  auto sheet = jittered_grid(13, 10, false, "jittered-sheet");
   REQUIRE(sheet);
   TissueModel good = *sheet;
   auto rg = parameterize(good, m, Scheme::kWangCh6);
@@ -337,6 +327,7 @@ TEST_CASE("out-of-plane stability of preloaded sheets", "[thesis][param]") {
   REQUIRE(rb);
   std::printf("jittered sheet, prestress 0.3 / isotropy 1: %d unstable modes\n", rb->transverse_negative_modes);
   CHECK(rb->transverse_negative_modes == transverse_negative_modes(bad));
+  REQUIRE(rb->transverse_negative_modes > 0);
   bool warned = false;
   for (const auto& w : rb->warnings) warned |= w.find("unstable out-of-plane") != std::string::npos;
   CHECK(warned == (rb->transverse_negative_modes > 0));
