@@ -18,23 +18,48 @@ if(TROCAR_CCACHE)
   set(CMAKE_C_COMPILER_LAUNCHER ${TROCAR_CCACHE})
 endif()
 
+# The layers above the engine, each with the one dependency it adds. The engine itself (with its
+# param/, fem/ and mesh/ tooling) needs only Eigen and Bullet. An option that is ON needs its
+# package; configure fails with the name of the option to turn off when the package is missing.
+option(TROCAR_WITH_LUA "Scripting (Lua 5.4 scenarios) and, with SQLite, the session layer" ON)
+option(TROCAR_WITH_SQLITE "The metrics store (SQLite) and, with Lua, the session layer" ON)
+option(TROCAR_WITH_VTK "The viewer (VTK 9): snapshot, run --view, benchmark plots" ON)
+option(TROCAR_WITH_ASSIMP "Surface mesh import (OBJ, STL, PLY, glTF) through assimp" ON)
 option(TROCAR_BUILD_TESTS "Build the Catch2 test suites" ON)
-option(TROCAR_BUILD_VTK "Build the VTK viewer library (trocar_vtk)" ON)
+option(TROCAR_BUILD_APPS "Build the trocar command and the benchmarks" ON)
 option(TROCAR_WERROR "Treat warnings in Trocar code as errors" OFF)
 
+include(GNUInstallDirs)
 include(cmake/TrocarWarnings.cmake)
+include(cmake/TrocarLibrary.cmake)
+include(cmake/TrocarDeps.cmake)   # every find_package, by option
 
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-include(cmake/TrocarDeps.cmake)
-find_package(Threads REQUIRED)
+add_subdirectory(engine)          # trocar_engine, trocar_param, trocar_fem, trocar_mesh
+if(TROCAR_WITH_VTK)
+  add_subdirectory(viewer)        # trocar_viewer
+endif()
+if(TROCAR_WITH_LUA)
+  add_subdirectory(scripting)     # trocar_scripting
+endif()
+if(TROCAR_WITH_SQLITE)
+  add_subdirectory(metrics)       # trocar_metrics
+endif()
+if(TROCAR_WITH_LUA AND TROCAR_WITH_SQLITE)
+  add_subdirectory(session)       # trocar_session (+ trocar_session_viewer with the viewer)
+endif()
+if(TROCAR_BUILD_APPS)
+  add_subdirectory(bench)         # trocar_bench
+  add_subdirectory(apps)          # the trocar command
+endif()
 
-add_subdirectory(engine)
-add_subdirectory(scripting)
-add_subdirectory(metrics)
-add_subdirectory(bench)
-add_subdirectory(apps)
+include(cmake/TrocarHeaderCheck.cmake)  # every public header compiles on its own
+include(cmake/TrocarInstall.cmake)  # cmake --install: headers, libraries, the Trocar package
 
 if(TROCAR_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# one line per layer, so a build log shows what this configuration holds
+get_property(_libs GLOBAL PROPERTY TROCAR_LIBRARIES)
+message(STATUS "Trocar libraries: ${_libs}")

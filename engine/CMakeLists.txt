@@ -1,21 +1,19 @@
-# trocar_engine: physics only. Links Eigen and Bullet; never Lua, SQLite or VTK.
-file(GLOB TROCAR_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(trocar_engine STATIC ${TROCAR_ENGINE_SOURCES})
-target_include_directories(trocar_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-                                         PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# The engine: what a host embeds. trocar_engine is the runtime (tissue model and state, stepping,
+# the stability guard, the world with instruments, contact and grasping, the haptic loop); it links
+# Eigen and Bullet only. The offline tooling lives in its own targets beside it:
+#   param/  trocar_param  the dissertation's parameterization (Ch. 4-7) and constrained LSQ
+#   fem/    trocar_fem    the reference FEM (4/10-node tets, corotational) and the Morley plate
+#   mesh/   trocar_mesh   mesh builders, reordering, the Gmsh reader, assimp import (optional)
+# None of them includes Lua, SQLite or VTK; CMake links nothing else.
+file(GLOB TROCAR_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp
+                                                  ${CMAKE_CURRENT_SOURCE_DIR}/src/haptics/*.cpp)
+trocar_library(engine SOURCES ${TROCAR_ENGINE_SOURCES})
 # Eigen is public: trocar/constrained_lsq.h and the FEM headers use Eigen types.
 target_link_libraries(trocar_engine PUBLIC Threads::Threads ${CMAKE_DL_LIBS} Eigen3::Eigen
                                     PRIVATE trocar::bullet)
 target_compile_definitions(trocar_engine PUBLIC TROCAR_VERSION="${PROJECT_VERSION}")
-trocar_warnings(trocar_engine)
 
-# Eigen and Bullet headers are third-party: SYSTEM so their warnings are not ours.
-get_target_property(_eigen_inc Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
-target_include_directories(trocar_engine SYSTEM PUBLIC ${_eigen_inc})
-
-add_subdirectory(io)
+add_subdirectory(param)
+add_subdirectory(fem)
+add_subdirectory(mesh)
 add_subdirectory(plugins/simulated_device)
-
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/vtk/CMakeLists.txt AND TROCAR_BUILD_VTK)
-  add_subdirectory(vtk)
-endif()

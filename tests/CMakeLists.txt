@@ -1,5 +1,8 @@
-# One Catch2 (v2, Debian's catch2) executable per folder under tests/: tests/<module>/*_test.cpp
-# builds test_<module>, and every TEST_CASE is registered with CTest.
+# The Catch2 (v2, Debian's catch2) suites: one executable per folder, tests/<module>/*_test.cpp
+# builds test_<module>, and every TEST_CASE is registered with CTest as "<module>: <name>".
+# Each module links only the libraries it tests (and what their helpers need); a module whose
+# libraries this configuration does not build (e.g. scripting with TROCAR_WITH_LUA=OFF) is left
+# out, with a line in the configure log.
 find_package(Catch2 REQUIRED)
 include(Catch)
 
@@ -10,37 +13,69 @@ target_compile_definitions(trocar_test_main PUBLIC
   TROCAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   TROCAR_BINARY_DIR="${PROJECT_BINARY_DIR}")
 
-file(GLOB TROCAR_TEST_DIRS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
-foreach(_dir ${TROCAR_TEST_DIRS})
-  get_filename_component(_module ${_dir} NAME)
-  if(NOT IS_DIRECTORY ${_dir} OR _module STREQUAL "support" OR _module STREQUAL "data")
-    continue()
-  endif()
-  file(GLOB _sources CONFIGURE_DEPENDS ${_dir}/*_test.cpp)
-  if(NOT _sources)
-    continue()
-  endif()
-  set(_target test_${_module})
-  add_executable(${_target} ${_sources})
-  target_link_libraries(${_target} PRIVATE trocar_test_main trocar_engine)
-  get_target_property(_eigen_inc Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
-  target_include_directories(${_target} SYSTEM PRIVATE ${_eigen_inc})
-  target_link_libraries(${_target} PRIVATE trocar::bullet)
-  foreach(_lib trocar_meshio trocar_scripting trocar_metrics trocar_vtk trocar_bench)
-    if(TARGET ${_lib})
-      if(_lib STREQUAL "trocar_bench")
-      # Benchmark and validation cases register themselves at static-initialisation time, so the
-      # whole archive is linked (otherwise the linker drops their unreferenced object files).
-      target_link_libraries(${_target} PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,trocar_bench>")
-    else()
-      target_link_libraries(${_target} PRIVATE ${_lib})
-    endif()
+# Scene builders shared by tests (Box2D's shared/): the flap-retraction scene built in C++.
+add_library(trocar_test_scenes STATIC ${CMAKE_CURRENT_SOURCE_DIR}/support/scenes/flap_scene.cpp)
+target_include_directories(trocar_test_scenes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support/scenes)
+target_link_libraries(trocar_test_scenes PUBLIC trocar_engine trocar_param trocar_mesh)
+trocar_warnings(trocar_test_scenes)
+
+set(TROCAR_TEST_MODULES "")
+
+# trocar_test_module(<folder> LIBS <targets...> [WHOLE <target>]): test_<folder> from
+# tests/<folder>/*_test.cpp, linked with LIBS (and WHOLE as a whole archive, for libraries whose
+# cases register themselves at start-up). Extra settings live in tests/<folder>/module.cmake.
+function(trocar_test_module module)
+  cmake_parse_arguments(ARG "" "WHOLE" "LIBS" ${ARGN})
+  foreach(_lib ${ARG_LIBS} ${ARG_WHOLE})
+    if(NOT TARGET ${_lib})
+      message(STATUS "tests/${module}: left out (this configuration has no ${_lib})")
+      return()
     endif()
   endforeach()
-  # Extra per-module settings (e.g. a plugin the test loads) live in tests/<module>/module.cmake.
+  set(_dir ${CMAKE_CURRENT_SOURCE_DIR}/${module})
+  file(GLOB _sources CONFIGURE_DEPENDS ${_dir}/*_test.cpp)
+  set(_target test_${module})
+  add_executable(${_target} ${_sources})
+  target_link_libraries(${_target} PRIVATE trocar_test_main ${ARG_LIBS})
+  if(ARG_WHOLE)
+    target_link_libraries(${_target} PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,${ARG_WHOLE}>")
+  endif()
   if(EXISTS ${_dir}/module.cmake)
     include(${_dir}/module.cmake)
   endif()
   trocar_warnings(${_target})
-  catch_discover_tests(${_target} TEST_PREFIX "${_module}: " PROPERTIES TIMEOUT 600)
+  catch_discover_tests(${_target} TEST_PREFIX "${module}: " PROPERTIES TIMEOUT 600)
+  set_property(GLOBAL APPEND PROPERTY TROCAR_TEST_MODULES ${module})
+endfunction()
+
+# the engine and its offline tooling (Eigen and Bullet only)
+trocar_test_module(engine   LIBS trocar_engine trocar_param trocar_mesh)
+trocar_test_module(haptics  LIBS trocar_engine)
+trocar_test_module(world    LIBS trocar_engine trocar_param trocar_mesh trocar_test_scenes)
+trocar_test_module(fem      LIBS trocar_fem trocar_mesh)
+trocar_test_module(mesh     LIBS trocar_mesh)
+trocar_test_module(param    LIBS trocar_param trocar_mesh trocar_bench)
+# the validation cases, the stress catalogue and the accuracy study (bench/)
+trocar_test_module(validation WHOLE trocar_bench)
+trocar_test_module(stress     WHOLE trocar_bench)
+trocar_test_module(accuracy   WHOLE trocar_bench)
+# the layers above the engine
+trocar_test_module(scripting LIBS trocar_scripting)
+trocar_test_module(metrics   LIBS trocar_metrics)
+trocar_test_module(session   LIBS trocar_session)
+trocar_test_module(viewer    LIBS trocar_session_viewer)
+
+# the build itself: the layer picture in docs/architecture.md, the headers, the installed package
+include(${CMAKE_CURRENT_SOURCE_DIR}/architecture/architecture_tests.cmake)
+
+# every folder under tests/ with *_test.cpp must be a module above (a new folder is not silently
+# skipped)
+file(GLOB _dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+set(_known engine haptics world fem mesh param validation stress accuracy scripting metrics session viewer)
+foreach(_d ${_dirs})
+  get_filename_component(_m ${_d} NAME)
+  file(GLOB _t ${_d}/*_test.cpp)
+  if(_t AND NOT _m IN_LIST _known)
+    message(FATAL_ERROR "tests/${_m} has tests but is not a module in tests/CMakeLists.txt")
+  endif()
 endforeach()

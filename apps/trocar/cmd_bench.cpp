@@ -6,15 +6,12 @@
 #include "args.h"
 #include "command.h"
 
-#if TROCAR_BENCH_AVAILABLE
 #include "trocar/bench/benchmark.h"
-#endif
 
 namespace trocar::app {
 namespace {
 
 int run_bench(const std::vector<std::string>& args) {
-#if TROCAR_BENCH_AVAILABLE
   const auto& list = trocar::bench::benchmarks();
   if (args.empty() || args[0] == "--list") {
     std::printf("usage: trocar bench <name> [options]\n\nbenchmarks:\n");
@@ -34,11 +31,6 @@ int run_bench(const std::vector<std::string>& args) {
     }
   }
   return usage_error("bench", "unknown benchmark '" + args[0] + "' (see 'trocar bench --list')");
-#else
-  (void)args;
-  std::fprintf(stderr, "trocar bench: this build has no benchmarks\n");
-  return kExitFailure;
-#endif
 }
 
 CommandRegistration reg{"bench", "run a benchmark (kernel, haptics, accuracy, ...)",

@@ -6,9 +6,7 @@
 #include "args.h"
 #include "command.h"
 
-#if TROCAR_SCRIPTING_AVAILABLE
 #include "trocar/lua/scenario.h"
-#endif
 
 namespace trocar::app {
 namespace {
@@ -21,7 +19,6 @@ int run_check(const std::vector<std::string>& argv) {
     return kExitOk;
   }
   if (args.positional().size() != 1) return usage_error("check", "expected exactly one scenario file");
-#if TROCAR_SCRIPTING_AVAILABLE
   const std::string path = args.positional()[0];
   trocar::lua::LoadOptions opt;
   opt.data_root = args.get_or("--data", "");
@@ -52,10 +49,6 @@ int run_check(const std::vector<std::string>& argv) {
                 s.scoring.declared ? ", scored" : "");
   }
   return kExitOk;
-#else
-  std::fprintf(stderr, "trocar check: this build has no scripting support\n");
-  return kExitFailure;
-#endif
 }
 
 CommandRegistration reg{"check", "validate a scenario file without simulating it",

@@ -11,11 +11,9 @@
 #include "command.h"
 #include "replay_physics.h"
 
-#if TROCAR_METRICS_AVAILABLE
 #include "trocar/metrics/metrics.h"
 #include "trocar/metrics/replay.h"
 #include "trocar/metrics/store.h"
-#endif
 
 namespace trocar::app {
 namespace {
@@ -49,7 +47,6 @@ int run_replay(const std::vector<std::string>& argv) {
   if (const std::string scenario = args.get_or("--scenario", ""); !scenario.empty())  // through the physics
     return replay_through_physics(scenario, args.get_or("--data", ""), args.get_or("--db", ""), id,
                                   args.get_or("--tolerance", "").empty() ? 1e-3 : tol);
-#if TROCAR_METRICS_AVAILABLE
   using namespace trocar::metrics;
   auto store = Store::open(args.get_or("--db", Store::default_path()), Store::Mode::ReadOnly);
   if (!store) {
@@ -97,10 +94,6 @@ int run_replay(const std::vector<std::string>& argv) {
   }
   std::printf("%d metrics compared, %d mismatched, %d not stored (session not evaluated?)\n", compared, mismatched, missing);
   return mismatched == 0 && compared > 0 ? kExitOk : kExitFailure;
-#else
-  std::fprintf(stderr, "trocar replay: this build has no metrics library (SQLite)\n");
-  return kExitFailure;
-#endif
 }
 
 CommandRegistration reg{"replay", "re-read a stored session and recompute its metrics", kUsage, &run_replay};

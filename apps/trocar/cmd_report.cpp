@@ -8,10 +8,8 @@
 #include "args.h"
 #include "command.h"
 
-#if TROCAR_METRICS_AVAILABLE
 #include "trocar/metrics/report.h"
 #include "trocar/metrics/store.h"
-#endif
 
 namespace trocar::app {
 namespace {
@@ -35,7 +33,6 @@ int run_report(const std::vector<std::string>& argv) {
     return kExitOk;
   }
   if (!args.positional().empty()) return usage_error("report", "unexpected argument '" + args.positional()[0] + "'");
-#if TROCAR_METRICS_AVAILABLE
   using namespace trocar::metrics;
   ReportRequest req;
   const auto format = parse_report_format(args.get_or("--format", "text"));
@@ -83,10 +80,6 @@ int run_report(const std::vector<std::string>& argv) {
     std::fwrite(text->data(), 1, text->size(), stdout);
   }
   return kExitOk;
-#else
-  std::fprintf(stderr, "trocar report: this build has no metrics library (SQLite)\n");
-  return kExitFailure;
-#endif
 }
 
 CommandRegistration reg{"report", "session, trainee and cohort reports (text, json, csv, html)", kUsage, &run_report};

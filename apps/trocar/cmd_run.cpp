@@ -7,16 +7,19 @@
 #include "args.h"
 #include "command.h"
 
-#if TROCAR_SCRIPTING_AVAILABLE
-#include "trocar/lua/session.h"
-#endif
-#include "view_run.h"  // --view (viewer, issue 10)
+#include "trocar/session/session.h"
+#include "run_view.h"
 
 namespace trocar::app {
+
+RunWithViewFn& run_with_view() {
+  static RunWithViewFn fn = nullptr;
+  return fn;
+}
+
 namespace {
 
-#if TROCAR_SCRIPTING_AVAILABLE
-void print_report(const trocar::lua::SessionResult& r) {
+void print_report(const trocar::session::SessionResult& r) {
   std::printf("\nsteps:\n");
   for (const auto& s : r.steps)
     std::printf("  %-22s %s  %7.2f s%s%s\n", s.name.c_str(),
@@ -61,13 +64,11 @@ void print_report(const trocar::lua::SessionResult& r) {
   else
     std::printf("session not stored\n");
 }
-#endif
 
 int run_run(const std::vector<std::string>& argv) {
   Args args("run", {"--headless", "--realtime", "--view"}, {"--device", "--trainee", "--db", "--data"});
   if (!args.parse(argv)) return usage_error("run", args.error());
   if (args.positional().size() != 1) return usage_error("run", "expected exactly one scenario file");
-#if TROCAR_SCRIPTING_AVAILABLE
   const std::string path = args.positional()[0];
   trocar::lua::LoadOptions opt;
   opt.data_root = args.get_or("--data", "");
@@ -81,12 +82,16 @@ int run_run(const std::vector<std::string>& argv) {
   // --view opens the trainee's window (viewer, issue 10); without it every run is headless
   const char* display = std::getenv("DISPLAY");
   const bool view = args.has("--view") && !args.has("--headless");
+  if (view && !run_with_view()) {
+    std::fprintf(stderr, "trocar run: --view needs the viewer, and this build has none (TROCAR_WITH_VTK=OFF)\n");
+    return kExitFailure;
+  }
   if (view && !(display && *display)) {
     std::fprintf(stderr, "trocar run: --view needs an X display (DISPLAY is not set)\n");
     return kExitFailure;
   }
 
-  trocar::lua::SessionOptions so;
+  trocar::session::SessionOptions so;
   so.device = args.get_or("--device", "");
   so.trainee = args.get_or("--trainee", "anonymous");
   so.db_path = args.get_or("--db", "");
@@ -95,22 +100,13 @@ int run_run(const std::vector<std::string>& argv) {
     std::printf("%s\n", line.c_str());
     std::fflush(stdout);
   };
-#if TROCAR_VTK_AVAILABLE
-  auto r = view ? run_session_with_view(*loaded.scenario, so, 3.0) : trocar::lua::run_session(*loaded.scenario, so);
-#else
-  if (view) std::printf("note: this build has no viewer (VTK); running headless\n");
-  auto r = trocar::lua::run_session(*loaded.scenario, so);
-#endif
+  auto r = view ? run_with_view()(*loaded.scenario, so, 3.0) : trocar::session::run_session(*loaded.scenario, so);
   if (!r.ok()) {
     std::fprintf(stderr, "trocar run: %s\n", r.error().message().c_str());
     return kExitFailure;
   }
   print_report(r.value());
   return r->passed ? kExitOk : kExitFailure;
-#else
-  std::fprintf(stderr, "trocar run: this build has no scripting support\n");
-  return kExitFailure;
-#endif
 }
 
 CommandRegistration reg{"run", "run a scored training session from a scenario",

@@ -8,16 +8,13 @@
 #include "args.h"
 #include "command.h"
 
-#if TROCAR_SCRIPTING_AVAILABLE && TROCAR_VTK_AVAILABLE
 #include "trocar/lua/scenario.h"
-#include "trocar/vtk/view_renderer.h"
-#include "trocar/vtk/view_session.h"
-#endif
+#include "trocar/viewer/view_renderer.h"
+#include "trocar/session/session_hud.h"
 
 namespace trocar::app {
 namespace {
 
-#if TROCAR_SCRIPTING_AVAILABLE && TROCAR_VTK_AVAILABLE
 bool parse_size(const std::string& s, int* w, int* h) {
   const auto x = s.find('x');
   if (x == std::string::npos) return false;
@@ -39,7 +36,6 @@ std::vector<std::string> split_commas(const std::string& s) {
     if (!item.empty()) out.push_back(item);
   return out;
 }
-#endif
 
 int run_snapshot(const std::vector<std::string>& argv) {
   Args args("snapshot", {"--strain", "--no-hud"}, {"--device", "--at", "--out", "--size", "--regions", "--data"});
@@ -50,8 +46,7 @@ int run_snapshot(const std::vector<std::string>& argv) {
   double at = 0.0;
   if (!args.get_double("--at", 0.0, &at)) return usage_error("snapshot", args.error());
   if (at < 0.0) return usage_error("snapshot", "--at must be >= 0 s");
-#if TROCAR_SCRIPTING_AVAILABLE && TROCAR_VTK_AVAILABLE
-  trocar::vtk::ViewOptions view;
+  trocar::viewer::ViewOptions view;
   if (auto s = args.get("--size"); s && !parse_size(*s, &view.width, &view.height))
     return usage_error("snapshot", "--size must be WxH in pixels, e.g. 960x720");
   view.offscreen = true;
@@ -77,7 +72,7 @@ int run_snapshot(const std::vector<std::string>& argv) {
   }
   std::printf("running '%s' to t = %.3f s ...\n", loaded.scenario->info.name.c_str(), at);
   std::fflush(stdout);
-  auto fr = trocar::vtk::frame_at(*loaded.scenario, args.get_or("--device", ""), at);
+  auto fr = trocar::session::frame_at(*loaded.scenario, args.get_or("--device", ""), at);
   if (!fr.ok()) {
     std::fprintf(stderr, "trocar snapshot: %s\n", fr.error().message().c_str());
     return kExitFailure;
@@ -85,7 +80,7 @@ int run_snapshot(const std::vector<std::string>& argv) {
   if (fr->ended_early)
     std::printf("note: the session ended at t = %.3f s (%s), before --at; rendering its end with the score card\n",
                 fr->frame.hud.time, fr->session.outcome.c_str());
-  trocar::vtk::SceneRenderer renderer(view);
+  trocar::viewer::SceneRenderer renderer(view);
   renderer.render(fr->frame);
   const std::string out = *args.get("--out");
   if (auto w = renderer.write_png(out); !w.ok()) {
@@ -94,10 +89,6 @@ int run_snapshot(const std::vector<std::string>& argv) {
   }
   std::printf("wrote %s (%dx%d, t = %.3f s)\n", out.c_str(), view.width, view.height, fr->frame.hud.time);
   return kExitOk;
-#else
-  std::fprintf(stderr, "trocar snapshot: this build has no scripting or VTK support\n");
-  return kExitFailure;
-#endif
 }
 
 CommandRegistration reg{"snapshot", "render one frame of a scenario offscreen to a PNG",

@@ -8,15 +8,12 @@
 #include "command.h"
 #include "json_text.h"
 
-#if TROCAR_BENCH_AVAILABLE
 #include "trocar/bench/stress.h"
-#endif
 
 namespace trocar::app {
 namespace {
 
 
-#if TROCAR_BENCH_AVAILABLE
 // a step in microseconds for the table: "-" when not given, "inf" when unconditional
 std::string micro(double s) {
   if (!(s > 0.0)) return "-";
@@ -25,10 +22,8 @@ std::string micro(double s) {
   std::snprintf(buf, sizeof buf, "%.1f", s * 1e6);
   return buf;
 }
-#endif
 
 int run_stress_cmd(const std::vector<std::string>& argv) {
-#if TROCAR_BENCH_AVAILABLE
   Args args("stress", {"--json", "--list"}, {"--case"});
   if (!args.parse(argv)) return usage_error("stress", args.error());
   if (!args.positional().empty()) return usage_error("stress", "unexpected argument '" + args.positional()[0] + "'");
@@ -86,11 +81,6 @@ int run_stress_cmd(const std::vector<std::string>& argv) {
     std::printf("%zu rows, %s\n", rows.size(), all ? "all pass" : "FAILURES");
   }
   return all ? kExitOk : kExitFailure;
-#else
-  (void)argv;
-  std::fprintf(stderr, "trocar stress: this build has no stress cases\n");
-  return kExitFailure;
-#endif
 }
 
 CommandRegistration reg{"stress", "run the numerical-stability hard-case catalogue",

@@ -10,9 +10,7 @@
 #include "command.h"
 #include "json_text.h"
 
-#if TROCAR_BENCH_AVAILABLE
 #include "trocar/bench/validation.h"
-#endif
 
 namespace trocar::app {
 namespace {
@@ -34,7 +32,6 @@ int run_validate(const std::vector<std::string>& argv) {
   }
   if (!args.positional().empty())
     return usage_error("validate", "unexpected argument '" + args.positional()[0] + "'");
-#if TROCAR_BENCH_AVAILABLE
   using trocar::bench::ValidationCase;
   using trocar::bench::ValidationRow;
   const auto& cases = trocar::bench::validation_cases();
@@ -106,10 +103,6 @@ int run_validate(const std::vector<std::string>& argv) {
     std::printf("\n%zu rows, %d checked, %d failed\n", rows.size(), checked, failed);
   }
   return all_pass ? kExitOk : kExitFailure;
-#else
-  std::fprintf(stderr, "trocar validate: this build has no validation cases\n");
-  return kExitFailure;
-#endif
 }
 
 CommandRegistration reg{"validate", "run the dissertation's validation cases and experiments",

@@ -5,15 +5,12 @@
 
 #include "command.h"
 
-#if TROCAR_SCRIPTING_AVAILABLE
-#include "trocar/lua/replay.h"
-#endif
+#include "trocar/session/replay.h"
 
 namespace trocar::app {
 
 int replay_through_physics(const std::string& scenario_path, const std::string& data_root, const std::string& db,
                            long session_id, double rel_tolerance) {
-#if TROCAR_SCRIPTING_AVAILABLE
   trocar::lua::LoadOptions lo;
   lo.data_root = data_root;
   trocar::lua::LoadResult loaded = trocar::lua::load_scenario(scenario_path, lo);
@@ -22,7 +19,7 @@ int replay_through_physics(const std::string& scenario_path, const std::string& 
     std::fprintf(stderr, "trocar replay: %s does not load; nothing was replayed\n", scenario_path.c_str());
     return kExitFailure;
   }
-  trocar::lua::ReplayOptions ro;
+  trocar::session::ReplayOptions ro;
   ro.db_path = db;
   ro.session_id = session_id;
   ro.rel_tolerance = rel_tolerance;
@@ -31,12 +28,12 @@ int replay_through_physics(const std::string& scenario_path, const std::string& 
     std::fflush(stdout);
   };
   std::printf("replaying session %ld through %s with the replay device\n", session_id, scenario_path.c_str());
-  auto r = trocar::lua::replay_session(*loaded.scenario, ro);
+  auto r = trocar::session::replay_session(*loaded.scenario, ro);
   if (!r.ok()) {
     std::fprintf(stderr, "trocar replay: %s\n", r.error().message().c_str());
     return kExitFailure;
   }
-  const trocar::lua::ReplayResult& x = r.value();
+  const trocar::session::ReplayResult& x = r.value();
   std::printf("\n%zu samples played back, %.3f s simulated, outcome %s\n", x.samples, x.run.sim_time,
               x.run.outcome.c_str());
   std::printf("%-34s %4s %14s %14s\n", "metric", "tool", "stored", "replayed");
@@ -46,11 +43,6 @@ int replay_through_physics(const std::string& scenario_path, const std::string& 
   if (x.stored_scored) std::printf("score: stored %.2f, replayed %.2f\n", x.stored_score, x.run.score);
   std::printf("%d metrics compared, %d mismatched (relative tolerance %g)\n", x.compared, x.mismatched, rel_tolerance);
   return x.ok() ? kExitOk : kExitFailure;
-#else
-  (void)scenario_path, (void)data_root, (void)db, (void)session_id, (void)rel_tolerance;
-  std::fprintf(stderr, "trocar replay: this build has no scripting support (needed for --scenario)\n");
-  return kExitFailure;
-#endif
 }
 
 }  // namespace trocar::app

@@ -1,5 +1,5 @@
 // The physics half of `trocar replay`: re-runs a stored session through the scenario with the
-// replay device (trocar/lua/replay.h) and compares the recomputed metrics with the stored ones.
+// replay device (trocar/session/replay.h) and compares the recomputed metrics with the stored ones.
 #pragma once
 
 #include <string>

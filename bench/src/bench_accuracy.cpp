@@ -37,11 +37,10 @@
 #include "trocar/step.h"
 #include "trocar/tissue_state.h"
 
-#if __has_include("trocar/vtk/plot.h")
-#include "trocar/vtk/plot.h"
-#define TROCAR_ACCURACY_PLOTS 1
-#else
-#define TROCAR_ACCURACY_PLOTS 0
+// TROCAR_BENCH_PLOTS is 1 when this build has the viewer (bench/CMakeLists.txt); the core build
+// (TROCAR_WITH_VTK=OFF) compiles the other branch, which writes the CSV without plots.
+#if TROCAR_BENCH_PLOTS
+#include "trocar/viewer/plot.h"
 #endif
 
 namespace trocar::bench {
@@ -366,18 +365,18 @@ Result<std::vector<RunRecord>> read_runs_csv(const std::string& path) {
   return runs;
 }
 
-#if TROCAR_ACCURACY_PLOTS
+#if TROCAR_BENCH_PLOTS
 void write_plots(const std::string& dir, const std::vector<RunRecord>& runs, std::vector<std::string>* errors) {
   std::vector<std::string> cases;
   for (const RunRecord& r : runs)
     if (std::find(cases.begin(), cases.end(), r.case_name) == cases.end()) cases.push_back(r.case_name);
   for (const std::string& c : cases) {
-    vtk::Plot plot;
+    viewer::Plot plot;
     plot.title = "accuracy vs cost: " + c;
     plot.x_label = "wall time per 1 ms step (ms)";
     plot.y_label = "relative error";
     plot.log_x = plot.log_y = true;
-    std::map<std::string, vtk::PlotSeries> by_model;
+    std::map<std::string, viewer::PlotSeries> by_model;
     std::vector<const RunRecord*> mine;
     for (const RunRecord& r : runs) {
       if (r.case_name != c) continue;
@@ -389,7 +388,7 @@ void write_plots(const std::string& dir, const std::vector<RunRecord>& runs, std
       s.y.push_back(r.error);
     }
     for (auto& [k, s] : by_model) plot.series.push_back(s);
-    vtk::PlotSeries front;
+    viewer::PlotSeries front;
     front.name = "Pareto front";
     front.line = true;
     front.width = 1.5;
@@ -399,7 +398,7 @@ void write_plots(const std::string& dir, const std::vector<RunRecord>& runs, std
     }
     if (!front.x.empty()) plot.series.push_back(front);
     plot.vertical_lines.push_back({1.0, "1 ms haptic budget"});
-    auto res = vtk::write_plot_png(plot, dir + "/accuracy_" + c + ".png");
+    auto res = viewer::write_plot_png(plot, dir + "/accuracy_" + c + ".png");
     if (!res) errors->push_back(res.error().message());
   }
 }
@@ -433,7 +432,7 @@ int run_accuracy(const std::vector<std::string>& args) {
       std::fprintf(stderr, "trocar bench accuracy: %s\n", runs.error().message().c_str());
       return 1;
     }
-#if TROCAR_ACCURACY_PLOTS
+#if TROCAR_BENCH_PLOTS
     std::vector<std::string> errors;
     write_plots(out, *runs, &errors);
     for (const std::string& e : errors) std::fprintf(stderr, "trocar bench accuracy: %s\n", e.c_str());
@@ -512,7 +511,7 @@ int run_accuracy(const std::vector<std::string>& args) {
     return 1;
   }
   int status = 0;
-#if TROCAR_ACCURACY_PLOTS
+#if TROCAR_BENCH_PLOTS
   std::vector<std::string> plot_errors;
   write_plots(out, runs, &plot_errors);
   for (const std::string& e : plot_errors) {

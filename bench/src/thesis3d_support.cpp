@@ -1,5 +1,5 @@
 // Helpers of the 3D (Ch. 7) validation cases; see thesis3d_support.h.
-#include "thesis3d_support.h"
+#include "trocar/bench/thesis3d.h"
 
 #include <Eigen/Sparse>
 #include <algorithm>

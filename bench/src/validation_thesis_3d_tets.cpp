@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "thesis3d_support.h"
+#include "trocar/bench/thesis3d.h"
 #include "trocar/bench/validation.h"
 #include "trocar/mesh_builders.h"
 #include "trocar/param_3d.h"

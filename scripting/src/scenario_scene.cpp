@@ -9,9 +9,7 @@
 #include "trocar/lua/effects.h"
 #include "trocar/mesh_builders.h"
 #include "trocar/parameterize.h"
-#if TROCAR_MESHIO_AVAILABLE
 #include "trocar/mesh_io.h"
-#endif
 
 namespace trocar::lua::detail {
 
@@ -111,7 +109,6 @@ bool build_geometry(const DeclReader& r, const SceneContext& ctx, std::vector<Pr
     }
     const double scale = r.positive("scale", 1.0);
     if (!ctx.build_models) return false;
-#if TROCAR_MESHIO_AVAILABLE
     if (full.extension() == ".msh") {
       auto vm = load_gmsh(full.string(), scale);
       if (!vm.ok()) {
@@ -129,11 +126,6 @@ bool build_geometry(const DeclReader& r, const SceneContext& ctx, std::vector<Pr
       m = build_triangle_mesh(sm->nodes, sm->triangles, rel);
     }
     have = true;
-#else
-    (void)scale;
-    r.problem(what + ": this build has no mesh loaders (trocar_meshio)");
-    return false;
-#endif
   }
   with_sub(r, "chain", "tissue.chain", problems, [&](const DeclReader& s) {
     ChainDef d;

@@ -14,13 +14,14 @@
 #include <thread>
 
 #include "trocar/lua/scenario.h"
-#include "trocar/vtk/view_frame.h"
-#include "trocar/vtk/view_renderer.h"
-#include "trocar/vtk/view_session.h"
-#include "trocar/vtk/view_window.h"
+#include "trocar/viewer/view_frame.h"
+#include "trocar/viewer/view_renderer.h"
+#include "trocar/session/session_hud.h"
+#include "trocar/viewer/view_window.h"
 
 using namespace trocar;
-using namespace trocar::vtk;
+using namespace trocar::viewer;
+using namespace trocar::session;
 
 namespace {
 
@@ -362,7 +363,7 @@ TEST_CASE("the window opens and shows a scripted session and closing it ends the
   std::error_code ec;
   std::filesystem::remove(db, ec);
   SessionHud hud(*s);
-  lua::SessionOptions so;
+  session::SessionOptions so;
   so.device = "scripted:expert";
   so.db_path = db.string();
   so.progress_interval = 0;
@@ -383,7 +384,7 @@ TEST_CASE("the window opens and shows a scripted session and closing it ends the
     }
     return true;
   };
-  auto r = lua::run_session(*s, so);
+  auto r = session::run_session(*s, so);
   window.join();
   REQUIRE(r.ok());
   CHECK(window.closed());
@@ -410,7 +411,7 @@ TEST_CASE("keys pressed in the window move the instrument and Esc closes the win
   window.start();
 
   SessionHud hud(*s);
-  lua::SessionOptions so;
+  session::SessionOptions so;
   so.make_device = [&keys]() { return forwarding_device(keys); };
   so.db_path = "none";
   so.progress_interval = 0;
@@ -447,7 +448,7 @@ TEST_CASE("keys pressed in the window move the instrument and Esc closes the win
     }
     return true;
   };
-  auto r = lua::run_session(*s, so);
+  auto r = session::run_session(*s, so);
   window.join();
   REQUIRE(r.ok());
   CHECK(phase == 2);

@@ -8,7 +8,7 @@
 #include <cstdio>
 #include <vector>
 
-#include "trocar/scenes_flap.h"
+#include "flap_scene.h"
 #include "world_fixtures.h"
 
 using namespace trocar;

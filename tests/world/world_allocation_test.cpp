@@ -10,7 +10,7 @@
 #include <new>
 #include <utility>
 
-#include "trocar/scenes_flap.h"
+#include "flap_scene.h"
 #include "world_fixtures.h"
 
 using trocar::test::g_allocations;

@@ -4,7 +4,7 @@
 //   no NaN or Inf in the final state, total energy never above the energy put in plus the stated
 //   tolerance, displacements bounded, and the run ends in a valid (finite, unfrozen or deliberately
 //   frozen) state.
-// tests/stability runs the same functions and asserts the rows, so the command and the tests
+// tests/stress runs the same functions and asserts the rows, so the command and the tests
 // report the same numbers.
 #pragma once
 

@@ -1,5 +1,5 @@
 // Helpers of the 1D/2D thesis validation cases (bench/src/validation_thesis_1d2d*.cpp), public so
-// tests/thesis can assert the same numbers: Appendix E Fourier coefficients, the linearised
+// tests/param and tests/validation can assert the same numbers: Appendix E Fourier coefficients, the linearised
 // transverse solve of a flat preloaded network, mesh refinement and asset lookup.
 #pragma once
 

@@ -1,0 +1,82 @@
+// run_session(): one scored training session from a loaded scenario, end to end.
+//
+// Builds the world and the declared effects, opens the device, runs the procedure between physics
+// steps, records tool samples and events through the metrics library (when this build has it),
+// scores the session with the scenario's rules and reports why it passed or failed. This is what
+// `trocar run` calls; tests call it directly.
+//
+// The loop, one physics step dt per iteration (the host owns it):
+//   read the device at t -> world.set_instrument_input(inverse kinematics of the tip) ->
+//   world.step(dt) -> effects -> procedure.after_step() (handlers, conditions) ->
+//   write the instrument force back to the device -> record the sample.
+// Headless scripted runs go as fast as the machine allows; `realtime` paces them at wall-clock speed
+// and runs the real 1 kHz haptic loop thread on the device: physics then reads the device through
+// the loop and publishes each step's local force model to it (haptic_stats.h describes both modes).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "trocar/haptics/device.h"
+#include "trocar/session/haptic_stats.h"
+#include "trocar/lua/procedure.h"
+#include "trocar/lua/scenario.h"
+
+namespace trocar::haptics {
+class Device;
+}
+
+namespace trocar::session {
+
+struct SessionOptions {
+  std::string device = "";        // "scripted:NAME" (a trajectory of the scenario), "scripted:FILE.csv",
+                                  // "null", "plugin:..."; "" = the scenario's first trajectory
+  std::string trainee = "anonymous";
+  std::string db_path = "";       // "" = the metrics store's default path; "none" = do not store
+  bool realtime = false;
+  double progress_interval = 2.0; // s of simulated time between progress lines; 0 = none
+  std::function<void(const std::string&)> print;  // every line for the user; null = stdout
+  // Host hooks (added for the viewer, issue 10; both null by default = unchanged behaviour):
+  /// Called on the session thread after every physics step and the procedure update; returning
+  /// false ends the session early ("stopped by the host", e.g. the viewer window was closed).
+  std::function<bool(const World&, const lua::ProcedureRunner&)> on_step;
+  /// Supplies the device instead of parsing `device` (e.g. the viewer's mouse/keyboard device);
+  /// it drives the scene's first instrument.
+  std::function<std::unique_ptr<haptics::Device>()> make_device;
+  /// s of simulated time at which the session ends (replay: the stored session's duration); < 0 =
+  /// none. Overrides the end of a scripted trajectory.
+  double end_after = -1.0;
+};
+
+struct ScoreLine {
+  std::string label, unit;
+  double value = 0.0, benchmark = 0.0, score = 0.0, weight = 0.0;
+  bool found = false;
+};
+
+struct SessionResult {
+  std::string outcome;                 // "completed", "failed" or "aborted"
+  bool scored = false;
+  double score = 0.0;                  // 0-100
+  bool passed = false;
+  std::vector<std::string> reasons;    // why it failed (empty when passed)
+  std::vector<ScoreLine> score_lines;
+  std::vector<lua::StepOutcome> steps;
+  std::int64_t session_id = 0;         // 0 = not stored
+  std::string db_path;
+  double sim_time = 0.0;               // s simulated
+  double wall_time = 0.0;              // s
+  std::uint64_t physics_steps = 0;
+  double step_time_median = 0.0, step_time_p99 = 0.0;  // s of wall time per physics step
+  HapticStats haptics;                 // also stored as the session's perf_counters
+};
+
+/// Runs the session. The Error is for things that stop a session from starting (bad device spec,
+/// world creation failure, database cannot open); script errors during the run end the session as
+/// "aborted" with the error among the reasons.
+Result<SessionResult> run_session(lua::Scenario& scenario, const SessionOptions& options);
+
+}  // namespace trocar::session

@@ -1,0 +1,442 @@
+// run_session(): see session.h.
+#include "trocar/session/session.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "trocar/haptics/device_factory.h"
+#include "trocar/haptics/scripted_device.h"
+#include "trocar/lua/effects.h"
+#include "session_haptics.h"
+#include "trocar/metrics/evaluate.h"
+#include "trocar/metrics/recorder.h"
+#include "trocar/metrics/scoring.h"
+
+namespace trocar::session {
+using namespace trocar::lua;  // the scenario, procedure and effect types this layer runs
+
+namespace {
+
+constexpr double kJawOpenAngle = 0.5236;  // rad, keyframe jaw angle for "open"
+constexpr double kJawClosedBelow = 0.05;  // rad: a device jaw angle below this counts as closed
+constexpr double kTrajectoryGrace = 2.0;  // s the session waits after a scripted trajectory ends
+
+std::string fmtd(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+std::string file_hash(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string s = ss.str();
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  char buf[24];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+struct DeviceChoice {
+  std::unique_ptr<haptics::Device> device;
+  std::string instrument;
+  std::string name;
+  double duration = -1.0;  // s, scripted trajectories only
+};
+
+Result<DeviceChoice> open_device(const Scenario& s, const std::string& spec_in,
+                                 const std::function<void(const std::string&)>& print) {
+  DeviceChoice out;
+  std::string spec = spec_in;
+  if (spec.empty()) {
+    if (s.trajectories.empty()) {
+      spec = "null";
+    } else {
+      spec = "scripted:" + s.trajectories.front().name;
+      print("no --device given: using " + spec);
+    }
+  }
+  out.name = spec;
+  out.instrument = s.world.instruments.empty() ? "" : s.world.instruments.front().name;
+  // a scripted device that is not a physical hand: no force limit worth clamping to
+  haptics::DeviceLimits limits;
+  limits.max_force = 100.0;
+  limits.max_force_rate = 1e6;
+  if (spec.rfind("scripted:", 0) == 0) {
+    const std::string name = spec.substr(9);
+    if (const TrajectoryDef* t = s.find_trajectory(name)) {
+      out.instrument = t->instrument;
+      std::vector<haptics::Keyframe> keys;
+      if (!t->csv.empty()) {
+        auto k = haptics::load_keyframes_csv(t->csv);
+        if (!k.ok()) return k.error();
+        keys = std::move(k.value());
+      } else {
+        for (const TrajectoryKey& tk : t->keys) {
+          haptics::Keyframe k;
+          k.t = tk.t;
+          k.position = tk.tip;
+          k.jaw_angle = tk.jaw_closed ? 0.0 : kJawOpenAngle;
+          k.buttons = tk.jaw_closed ? haptics::kButtonJawClose : 0u;
+          keys.push_back(k);
+        }
+      }
+      if (auto v = haptics::validate_keyframes(keys, t->where.text() + " trajectory '" + name + "'"); !v.ok())
+        return v.error();
+      auto dev = std::make_unique<haptics::ScriptedDevice>(std::move(keys), spec, limits);
+      out.duration = dev->duration();
+      out.device = std::move(dev);
+      return out;
+    }
+    if (name.size() < 4 || name.substr(name.size() - 4) != ".csv") {
+      std::string names;
+      for (const TrajectoryDef& t : s.trajectories) names += (names.empty() ? "" : ", ") + t.name;
+      return make_error("--device " + spec, "the scenario has no trajectory '" + name +
+                                                "' (it ships: " + (names.empty() ? "none" : names) +
+                                                ") and it is not a .csv file");
+    }
+    auto k = haptics::load_keyframes_csv(name);
+    if (!k.ok()) return k.error();
+    auto dev = std::make_unique<haptics::ScriptedDevice>(std::move(k.value()), spec, limits);
+    out.duration = dev->duration();
+    out.device = std::move(dev);
+    return out;
+  }
+  auto dev = haptics::make_device(spec);
+  if (!dev.ok()) return dev.error();
+  out.device = std::move(dev.value());
+  return out;
+}
+
+metrics::ScoringRules to_rules(const Scenario& s) {
+  metrics::ScoringRules r;
+  auto instrument_index = [&](const std::string& name) {
+    for (std::size_t i = 0; i < s.world.instruments.size(); ++i)
+      if (s.world.instruments[i].name == name) return static_cast<int>(i);
+    return -1;
+  };
+  for (const MetricRuleDef& m : s.scoring.metrics) {
+    metrics::MetricRule mr;
+    mr.metric = m.metric;
+    mr.instrument = m.instrument.empty() ? -1 : instrument_index(m.instrument);
+    mr.benchmark = m.benchmark;
+    mr.tolerance = m.tolerance;
+    mr.weight = m.weight;
+    mr.direction = m.higher_is_better ? metrics::Direction::HigherIsBetter : metrics::Direction::LowerIsBetter;
+    r.metrics.push_back(mr);
+  }
+  r.pass_score = s.scoring.pass_score;
+  for (const CriticalDef& c : s.scoring.critical) r.critical.push_back({c.event, c.description});
+  r.fls_cutoff_s = s.scoring.fls_cutoff;
+  r.fls_normaliser = s.scoring.fls_normaliser;
+  for (const PenaltyDef& p : s.scoring.penalties) r.fls_penalties.push_back({p.event, p.metric, p.seconds});
+  return r;
+}
+
+metrics::MetricSettings to_settings(const Scenario& s) {
+  metrics::MetricSettings m;
+  const auto& st = s.scoring.settings;
+  auto get = [&](const char* k, double* v) {
+    if (auto it = st.find(k); it != st.end()) *v = it->second;
+  };
+  get("move_speed", &m.move_speed);
+  get("move_merge_gap", &m.move_merge_gap);
+  get("move_min_duration", &m.move_min_duration);
+  get("idle_speed", &m.idle_speed);
+  get("idle_min_duration", &m.idle_min_duration);
+  get("force_threshold", &m.force_threshold);
+  get("nonzero_force", &m.nonzero_force);
+  get("smoothness_bin", &m.smoothness_bin);
+  get("reference_path_length", &m.reference_path_length);
+  for (std::size_t i = 0; i < s.world.instruments.size(); ++i)
+    m.ports.push_back(metrics::Port{static_cast<int>(i), s.world.instruments[i].port});
+  if (s.world.camera.present) {
+    metrics::CameraFrustum c;
+    c.eye = s.world.camera.port;
+    c.forward = s.world.camera.direction;
+    c.up = s.world.camera.up;
+    c.vertical_fov = s.world.camera.fov;
+    m.camera = c;
+  }
+  return m;
+}
+
+}  // namespace
+
+Result<SessionResult> run_session(Scenario& scenario, const SessionOptions& options) {
+  auto print = options.print ? options.print : [](const std::string& l) { std::printf("%s\n", l.c_str()); };
+  SessionResult res;
+
+  // world, effects, device
+  auto world_r = create_world(scenario.world);
+  if (!world_r.ok()) return make_error(scenario.display_path, "cannot build the world: " + world_r.error().message());
+  World world = std::move(world_r.value());
+  auto effects_r = build_effects(scenario.effects);
+  if (!effects_r.ok()) return effects_r.error();
+  auto effects = std::move(effects_r.value());
+  DeviceChoice dev;
+  if (options.make_device) {  // host-supplied device (viewer hook)
+    dev.device = options.make_device();
+    if (!dev.device) return make_error("device", "the host supplied no device");
+    dev.name = dev.device->name();
+    dev.instrument = scenario.world.instruments.empty() ? "" : scenario.world.instruments.front().name;
+  } else {
+    auto dev_r = open_device(scenario, options.device, print);
+    if (!dev_r.ok()) return dev_r.error();
+    dev = std::move(dev_r.value());
+  }
+  const InstrumentId tool = world.find_instrument(dev.instrument);
+  if (!world.is_valid(tool)) return make_error(scenario.display_path, "the scene declares no instrument to drive");
+  int tool_index = 0;
+  for (int i = 0; i < world.instrument_count(); ++i)
+    if (world.instrument_at(i) == tool) tool_index = i;
+
+  // recorder
+  std::unique_ptr<metrics::Recorder> recorder;
+  const metrics::ScoringRules rules = to_rules(scenario);
+  const bool store = options.db_path != "none";
+  if (store) {
+    metrics::SessionDef def;
+    def.trainee = options.trainee;
+    def.scenario = scenario.info.name;
+    def.scenario_version = scenario.info.version;
+    def.scenario_hash = scenario.path.empty() ? "" : file_hash(scenario.path);
+    def.device = dev.name;
+    for (const InstrumentDef& i : scenario.world.instruments) def.instruments.push_back(i.name);
+    def.sample_rate_hz = 1000.0;
+    def.scoring_rules_json = metrics::to_json(rules).dump();
+    def.metric_settings_json = metrics::to_json(to_settings(scenario)).dump();
+    res.db_path = options.db_path.empty() ? metrics::Store::default_path() : options.db_path;
+    metrics::RecorderSettings rs;
+    rs.sample_capacity = 1u << 16;
+    auto rec = metrics::Recorder::start(res.db_path, def, rs);
+    if (!rec.ok()) return make_error(res.db_path, "cannot record the session: " + rec.error().message());
+    recorder = std::move(rec.value());
+    res.session_id = recorder->session_id();
+  }
+
+  ProcedureRunner runner(scenario, world, print);
+  print("scenario '" + scenario.info.name + "' (" + scenario.info.title + "), trainee '" + options.trainee +
+        "', device " + dev.name + " on '" + dev.instrument + "'");
+  std::string abort_reason;
+  if (auto r = runner.start(); !r.ok()) abort_reason = r.error().message();
+
+  const double dt = scenario.info.dt;
+  std::vector<double> step_times;
+  step_times.reserve(static_cast<std::size_t>(std::min(scenario.info.duration, 600.0) / dt) + 16);
+  // realtime: the 1 kHz haptic thread on the device; started before wall0 so both clocks line up
+  SessionHaptics hap(dev.device->limits(), dt, scenario.info.duration);
+  if (options.realtime && abort_reason.empty()) {
+    if (auto r = hap.start(*dev.device, print); !r.ok()) abort_reason = "the haptic loop did not start: " + r.error().message();
+  }
+  const auto wall0 = std::chrono::steady_clock::now();
+  if (hap.threaded()) hap.mark_sim_start();
+  double next_progress = options.progress_interval;
+  double trajectory_end = dev.duration >= 0 ? dev.duration + kTrajectoryGrace : -1.0;
+  if (options.end_after >= 0) trajectory_end = options.end_after;
+  double peak_force = 0.0;
+  std::string end_reason;
+  haptics::DeviceInput in;
+  Vec3 last_tip = world.instrument_tip(tool);
+
+  while (abort_reason.empty() && !runner.finished()) {
+    const double t = world.time();
+    if (t >= scenario.info.duration) {
+      end_reason = "time is up (" + fmtd("%.0f", scenario.info.duration) + " s)";
+      break;
+    }
+    if (trajectory_end >= 0 && t >= trajectory_end) {
+      end_reason = "the scripted trainee's trajectory ended";
+      break;
+    }
+    if (options.realtime)
+      std::this_thread::sleep_until(wall0 + std::chrono::duration<double>(t));
+
+    // device -> instrument input: the haptic thread's latest reading (realtime) or read here
+    haptics::DeviceStatus st = haptics::DeviceStatus::kOk;
+    if (hap.threaded()) {
+      if (!hap.running()) {
+        abort_reason = "device " + dev.name + " stopped answering (" + hap.end_message() + ")";
+        break;
+      }
+      in = hap.input_at(t);
+    } else {
+      st = dev.device->read(t, &in);
+    }
+    if (st == haptics::DeviceStatus::kFailed) {
+      abort_reason = "device " + dev.name + " failed";
+      break;
+    }
+    const bool jaw_closed = (in.buttons & haptics::kButtonJawClose) != 0 || in.jaw_angle < kJawClosedBelow;
+    world.set_instrument_input(tool, world.input_for_tip(tool, in.position, 0.0, jaw_closed));
+
+    const auto s0 = std::chrono::steady_clock::now();
+    const WorldStepReport rep = world.step(dt);
+    step_times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count());
+    for (auto& e : effects) e->step(world, dt);
+    if (rep.flags & kStepNonFinite) {
+      abort_reason = "the simulation became unstable (non-finite state) at t = " + fmtd("%.3f s", world.time());
+      break;
+    }
+
+    if (auto r = runner.after_step(); !r.ok()) {
+      abort_reason = "script error: " + r.error().message();
+      break;
+    }
+
+    // force back to the device through the haptic safety stages (clamp, rate limit, fade): the
+    // haptic thread renders the published model (realtime) or one tick runs here; then the sample
+    const Vec3 f = world.instrument_force(tool);
+    peak_force = std::max(peak_force, norm(f));
+    if (hap.threaded()) {
+      hap.publish(world, tool, in, rep.flags);
+    } else {
+      const haptics::TickResult tick = hap.tick_sync(world.time(), st, in, world, tool, rep.flags);
+      if (tick.end_session) {
+        abort_reason = "device " + dev.name + " stopped answering";
+        break;
+      }
+      dev.device->write(tick.output);
+    }
+    const Vec3 tip = world.instrument_tip(tool);
+    if (recorder) {
+      metrics::ToolSample smp;
+      smp.t = world.time();
+      const Vec3 v = (tip - last_tip) / dt;
+      for (int k = 0; k < 3; ++k) {
+        smp.pos[k] = static_cast<float>(tip[k]);
+        smp.vel[k] = static_cast<float>(v[k]);
+        smp.force[k] = static_cast<float>(f[k]);
+      }
+      smp.jaw = static_cast<float>(jaw_closed ? 0.0 : kJawOpenAngle);
+      smp.buttons = static_cast<std::uint16_t>(in.buttons);
+      smp.instrument = static_cast<std::uint8_t>(tool_index);
+      // headless runs outpace the writer thread: wait for room instead of dropping samples
+      for (int tries = 0; tries < 2000; ++tries) {
+        const auto before = recorder->stats().samples_dropped;
+        if (recorder->push_sample(smp) || recorder->stats().samples_dropped == before) break;
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      }
+      for (const RunEvent& e : runner.take_events())
+        recorder->push_event(metrics::make_event(e.t, e.type.c_str(), e.payload_json.c_str()));
+    }
+    last_tip = tip;
+    if (options.on_step && !options.on_step(world, runner)) {  // host hook (viewer)
+      end_reason = "stopped by the host";
+      break;
+    }
+
+    if (options.progress_interval > 0 && world.time() + 1e-9 >= next_progress) {
+      next_progress += options.progress_interval;
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+      const std::string step = runner.current_step_name();
+      print("  ... t = " + fmtd("%6.1f s", world.time()) + "  step '" + (step.empty() ? "-" : step) +
+            "'  force " + fmtd("%.2f N", norm(f)) + "  grasped " + std::to_string(world.grasped_count(tool)) +
+            "  (" + fmtd("%.1fx real time", wall > 0 ? world.time() / wall : 0.0) + ")");
+    }
+  }
+  if (!abort_reason.empty()) {
+    print("session aborted: " + abort_reason);
+    (void)runner.finish("session aborted");
+  } else if (!runner.finished()) {
+    if (auto r = runner.finish(end_reason); !r.ok()) abort_reason = "script error: " + r.error().message();
+  }
+
+  res.haptics = hap.finish();
+  res.sim_time = world.time();
+  res.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  res.physics_steps = step_times.size();
+  if (!step_times.empty()) {
+    std::sort(step_times.begin(), step_times.end());
+    res.step_time_median = step_times[step_times.size() / 2];
+    res.step_time_p99 = step_times[std::min(step_times.size() - 1, step_times.size() * 99 / 100)];
+  }
+  res.steps = runner.outcomes();
+  res.reasons = runner.failure_reasons();
+  if (!abort_reason.empty() &&
+      std::find(res.reasons.begin(), res.reasons.end(), abort_reason) == res.reasons.end() &&
+      abort_reason.rfind("script error", 0) != 0)
+    res.reasons.push_back("aborted: " + abort_reason);
+  res.outcome = !abort_reason.empty() ? "aborted" : (runner.step_failed() || runner.critical_failure() ? "failed" : "completed");
+
+  // scenario metrics, scoring
+  std::vector<std::pair<std::string, double>> own;
+  if (abort_reason.empty()) {
+    auto m = runner.scenario_metrics();
+    if (!m.ok()) {
+      res.outcome = "aborted";
+      abort_reason = "script error: " + m.error().message();
+      res.reasons.push_back(abort_reason);
+    } else {
+      own = std::move(m.value());
+    }
+  }
+  if (recorder) {
+    for (const RunEvent& e : runner.take_events())
+      recorder->push_event(metrics::make_event(e.t, e.type.c_str(), e.payload_json.c_str()));
+    for (std::size_t i = 0; i < res.steps.size(); ++i) {
+      const StepOutcome& o = res.steps[i];
+      recorder->add_step_result(metrics::StepResult{o.name, o.t_start, o.t_end, o.completed, static_cast<int>(i)});
+    }
+    for (const auto& [name, value] : own) {
+      std::string unit = "1";
+      for (const MetricRuleDef& d : scenario.scoring.metrics)
+        if (d.metric == name && !d.unit.empty()) unit = d.unit;
+      recorder->add_scenario_metric(name, value, unit);
+    }
+    const auto stats = recorder->stats();
+    if (auto r = recorder->finish(res.outcome, res.sim_time, abort_reason); !r.ok())
+      return make_error(res.db_path, "cannot finish the session record: " + r.error().message());
+    recorder.reset();
+    if (stats.samples_dropped > 0)
+      print("warning: " + std::to_string(stats.samples_dropped) + " samples were dropped by the recorder");
+    {  // haptic period statistics and physics step times, as the session's perf_counters
+      auto st = metrics::Store::open(res.db_path);
+      auto c = st.ok() ? store_session_counters(st.value(), res.session_id, res.sim_time, res.haptics,
+                                                res.step_time_median, res.step_time_p99, res.physics_steps)
+                       : Result<void>(st.error());
+      if (!c.ok()) print("warning: the haptic and step-time counters were not stored: " + c.error().message());
+    }
+
+    if (scenario.scoring.declared && res.outcome != "aborted") {
+      auto st = metrics::Store::open(res.db_path);
+      if (!st.ok()) return st.error();
+      auto sc = metrics::evaluate_session(st.value(), res.session_id);
+      if (!sc.ok()) return make_error(res.db_path, "cannot score the session: " + sc.error().message());
+      const metrics::ScoreResult& score = sc.value();
+      res.scored = true;
+      res.score = score.score;
+      res.passed = score.passed && res.outcome == "completed";
+      for (std::size_t i = 0; i < score.per_metric.size() && i < scenario.scoring.metrics.size(); ++i) {
+        const metrics::MetricScore& ms = score.per_metric[i];
+        const MetricRuleDef& d = scenario.scoring.metrics[i];
+        ScoreLine line{d.label, d.unit, ms.value, d.benchmark, ms.score, d.weight, ms.found};
+        res.score_lines.push_back(line);
+        if (ms.found && ms.score < 75.0)
+          res.reasons.push_back(d.label + " " + fmtd("%.3g", ms.value) + (d.unit.empty() ? "" : " " + d.unit) +
+                                " is far from the benchmark " + fmtd("%.3g", d.benchmark) + " (scores " +
+                                fmtd("%.0f", ms.score) + "/100)");
+        if (!ms.found) res.reasons.push_back("metric '" + d.metric + "' was not recorded");
+      }
+      if (score.critical_failure) res.reasons.push_back("critical error: " + score.critical_reason);
+      if (score.score < scenario.scoring.pass_score)
+        res.reasons.push_back("score " + fmtd("%.1f", score.score) + " is below the pass mark " +
+                              fmtd("%.0f", scenario.scoring.pass_score));
+    }
+  }
+  if (res.passed) res.reasons.clear();
+  (void)peak_force;
+  return res;
+}
+
+}  // namespace trocar::session

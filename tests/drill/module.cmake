@@ -1,5 +1,0 @@
-# tests/drill: the tests read perf_counters with SQLite directly and run the `trocar` command.
-find_package(SQLite3 REQUIRED)
-target_link_libraries(${_target} PRIVATE SQLite::SQLite3)
-add_dependencies(${_target} trocar)
-target_compile_definitions(${_target} PRIVATE TROCAR_EXE="$<TARGET_FILE:trocar>")

@@ -1,0 +1,79 @@
+// The flap-retraction drill end to end: the scripted expert passes and the scripted novice fails,
+// for reasons the session result names.
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <string>
+
+#include "scenario_test_util.h"
+#include "trocar/session/session.h"
+
+using namespace trocar::lua;
+using namespace trocar::session;
+using test::contains;
+
+namespace {
+
+SessionResult run_trainee(const std::string& who) {
+  LoadResult r = load_scenario(TROCAR_SOURCE_DIR "/scenarios/drills/flap_retraction.lua");
+  INFO(test::all_problems(r));
+  REQUIRE(r.ok());
+  const std::string db = std::string(TROCAR_BINARY_DIR) + "/lua_drill_" + who + ".db";
+  std::remove(db.c_str());
+  SessionOptions o;
+  o.device = "scripted:" + who;
+  o.trainee = who;
+  o.db_path = db;
+  o.progress_interval = 0;
+  o.print = [](const std::string&) {};
+  auto res = run_session(*r.scenario, o);
+  if (!res.ok()) FAIL(res.error().message());
+  std::remove(db.c_str());
+  return res.value();
+}
+
+std::string joined(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += x + "\n";
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("drill: the novice fails, and the result names why", "[lua][drill]") {
+  const SessionResult res = run_trainee("novice");
+  const std::string reasons = joined(res.reasons);
+  INFO("outcome " << res.outcome << ", score " << res.score << "\n" << reasons);
+  REQUIRE(res.scored);
+  CHECK_FALSE(res.passed);
+  CHECK(res.score < 70.0);
+  // the reasons name the novice's faults: the missed grasp, the excess force, the long path and the
+  // torn flap. It over-retracts the flap edge to y = -0.105 m, which stretches the sheet past the
+  // 0.4 tear limit (its earlier path to -0.085 m reached only about 0.27 strain; the tear it used
+  // to score there came from contact chatter of a light sheet node, see engine/src/contact.cpp)
+  CHECK(contains(reasons, "missed grasps 1 count"));
+  CHECK(contains(reasons, "peak force"));
+  CHECK(contains(reasons, "path length"));
+  CHECK(contains(reasons, "critical error: the peritoneum tore"));
+  CHECK(contains(reasons, "below the pass mark 70"));
+  for (const auto& l : res.score_lines)
+    if (l.label == "peak force") CHECK(l.value > 2.5);  // above the drill's force threshold
+  CHECK(res.outcome == "failed");
+}
+
+TEST_CASE("drill: the expert completes every step and passes", "[lua][drill]") {
+  const SessionResult res = run_trainee("expert");
+  const std::string reasons = joined(res.reasons);
+  INFO("outcome " << res.outcome << ", score " << res.score << "\n" << reasons);
+  REQUIRE(res.steps.size() == 5);
+  for (const auto& s : res.steps) CHECK(s.completed);
+  // the hold step lasted its 3 s
+  CHECK(res.steps[3].t_end - res.steps[3].t_start == Approx(3.0).margin(0.02));
+  CHECK(res.outcome == "completed");
+  CHECK(res.passed);
+  CHECK(res.reasons.empty());
+  CHECK(res.score >= 70.0);
+  // moderate force: the expert never crossed the 2.5 N threshold
+  for (const auto& l : res.score_lines)
+    if (l.label == "peak force") CHECK(l.value < 2.5);
+}

@@ -1,0 +1,85 @@
+// SceneRenderer: draws a ViewFrame (render snapshot + HUD) with VTK, as the laparoscope sees it.
+//
+// - camera: at the snapshot's camera position, looking along its (already 30-degree tilted) view
+//   direction with its vertical field of view; a headlight at the lens, as in a real scope;
+// - tissues: smooth-shaded surfaces (normals recomputed every frame) with per-vertex colours:
+//   the tissue colour, optionally blended towards red by the node strain (strain overlay);
+// - instruments: shaft and the two jaws as tubes of their real radii; ports as small rings;
+// - regions (only those asked for): their nodes as spheres, targets green, dangers red;
+// - HUD: step instruction (top left), elapsed time (top right), force gauge with the threshold
+//   mark (bottom right), recent messages (bottom left) and, at the end, the score card (centre).
+//
+// VTK stays inside the library (pimpl): this header has no VTK types. One SceneRenderer belongs to
+// one thread (the one that created it).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "trocar/result.h"
+#include "trocar/viewer/view_frame.h"
+
+namespace trocar::viewer {
+
+struct ViewOptions {
+  int width = 960, height = 720;      // pixels
+  bool offscreen = true;              // false: an on-screen window (the viewer)
+  std::string window_title = "Trocar";
+  bool strain_overlay = false;        // colour tissue by node strain
+  double strain_full_red = 0.4;       // strain that shows fully red
+  std::vector<std::string> regions;   // names of regions to draw; "all" = every region
+  bool hud = true;
+};
+
+/// An RGB image, rows from top to bottom.
+struct Image {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> rgb;      // width * height * 3
+  const std::uint8_t* at(int x, int y) const { return &rgb[(static_cast<std::size_t>(y) * width + x) * 3]; }
+};
+
+/// PNG files <-> Image (8-bit RGB or RGBA files; alpha is dropped). For golden-image tests.
+Result<Image> read_png(const std::string& path);
+Result<void> write_png(const Image& image, const std::string& path);
+
+/// Colours the renderer uses (RGB 0..1), for tests and docs.
+struct ViewColours {
+  static constexpr double background[3] = {0.06, 0.02, 0.02};
+  static constexpr double shaft[3] = {0.18, 0.18, 0.20};
+  static constexpr double jaw[3] = {0.75, 0.77, 0.80};
+  static constexpr double port[3] = {0.35, 0.65, 0.95};
+  static constexpr double target[3] = {0.10, 0.85, 0.25};
+  static constexpr double danger[3] = {0.95, 0.10, 0.10};
+};
+
+class SceneRenderer {
+ public:
+  explicit SceneRenderer(const ViewOptions& options);
+  ~SceneRenderer();
+  SceneRenderer(const SceneRenderer&) = delete;
+  SceneRenderer& operator=(const SceneRenderer&) = delete;
+
+  /// Updates every actor from the frame (creates them on the first call) and renders.
+  void render(const ViewFrame& frame);
+  /// The last rendered image (reads back the window).
+  Image capture();
+  /// Writes the last rendered image as PNG.
+  Result<void> write_png(const std::string& path);
+  /// Pixel (x from the left, y from the top) a world point projects to with the current camera;
+  /// false if it is behind the camera or outside the image.
+  bool world_to_pixel(const Vec3& p, double* x, double* y);
+  /// The text currently shown by the HUD's instruction and message actors (for tests).
+  std::string hud_text() const;
+
+  // on-screen use (view_window.cpp)
+  void* vtk_render_window();          // vtkRenderWindow*
+  const ViewOptions& options() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace trocar::viewer
