@@ -1,3 +1,4 @@
+cmake_minimum_required(VERSION 3.25)  # policies of the project, also in script mode
 # cmake -DSRC=<source dir> -DWORK=<scratch dir> -DMODE=check|update -P cmake/TrocarArchitectureDoc.cmake
 #
 # Configures a scratch tree of SRC (default options, no tests) with `cmake --graphviz`, draws the

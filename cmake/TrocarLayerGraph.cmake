@@ -1,3 +1,4 @@
+cmake_minimum_required(VERSION 3.25)  # policies of the project, also in script mode
 # cmake -DDOT=<trocar.dot> -DOUT=<block.md> -P cmake/TrocarLayerGraph.cmake
 #
 # Turns the dependency graph that `cmake --graphviz` writes into the layer picture of

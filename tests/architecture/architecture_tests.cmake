@@ -3,6 +3,7 @@
 #   headers        every public header of every library is compiled on its own
 #   layering       engine/, scripting/, metrics/ and viewer/ include nothing from a layer above
 #   package        `cmake --install` + find_package(Trocar) in examples/embed: configure, build, run
+#   readme         the README's embedding snippet is examples/embed/main.cpp
 set(_here ${CMAKE_CURRENT_LIST_DIR})
 set(_all_on FALSE)
 if(TROCAR_WITH_LUA AND TROCAR_WITH_SQLITE AND TROCAR_WITH_VTK AND TROCAR_WITH_ASSIMP)
@@ -36,3 +37,6 @@ if(TROCAR_BUILD_APPS)
   set_tests_properties("architecture: a host embeds the installed package (examples/embed)"
                        PROPERTIES TIMEOUT 600)
 endif()
+
+add_test(NAME "architecture: the README's embedding snippet is examples/embed/main.cpp"
+         COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -P ${_here}/readme_snippet.cmake)

@@ -1,3 +1,4 @@
+cmake_minimum_required(VERSION 3.25)  # policies of the project, also in script mode
 # Installs this build into a scratch prefix, then configures, builds and runs examples/embed
 # against it with find_package(Trocar) only, as a host project would.
 file(REMOVE_RECURSE ${WORK})

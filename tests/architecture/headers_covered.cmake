@@ -1,3 +1,4 @@
+cmake_minimum_required(VERSION 3.25)  # policies of the project, also in script mode
 # Every header under a library's include/ folder is in the list the header check compiled
 # (cmake/TrocarHeaderCheck.cmake), so a library without trocar_library() or a header outside
 # the glob cannot escape the check.

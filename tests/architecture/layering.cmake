@@ -1,3 +1,4 @@
+cmake_minimum_required(VERSION 3.25)  # policies of the project, also in script mode
 # The arrows point one way: each folder may include only its own headers and those of the layers
 # below it. CMake already links nothing upward; this catches an include that would only work by
 # accident (a header found through another target's include path).

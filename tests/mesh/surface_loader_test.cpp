@@ -19,6 +19,10 @@ std::string surface_error(const std::string& path) {
 
 }  // namespace
 
+TEST_CASE("surface: this build imports surfaces (TROCAR_WITH_ASSIMP=ON)", "[mesh][surface]") {
+  CHECK(trocar::surface_import_available());
+}
+
 TEST_CASE("surface: instrument jaw OBJ (quads triangulated, closed wedge)", "[mesh][surface][assets]") {
   auto m = load_surface_mesh(mesh_path("instrument_jaw.obj"));
   REQUIRE(m.ok());

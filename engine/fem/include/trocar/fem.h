@@ -21,7 +21,7 @@
 //               -1/20. Face tractions are integrated over the 6-node faces (uniform traction on a
 //               flat face: corners 0, mid-edge nodes A/3 each; that is the consistent load).
 //               Corotational T10 take R from F at the element centroid of the quadratic field.
-//               Measured (tests/fem, `test_fem "[.fem-table]"` prints the tables):
+//               Measured (tests/fem; `trocar bench fem-convergence` prints the tables):
 //                 cantilever L/h = 10, nu = 0, vs Timoshenko: -0.155 %, -0.0145 %, -0.0030 % at
 //                 1/2/3 elements through the thickness (T4: -45 %, -18 %, -8.8 % at 2/4/6); at
 //                 nu = 0.3 the fully clamped face adds Poisson restraint and T10 converges to
