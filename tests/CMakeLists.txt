@@ -21,12 +21,13 @@ trocar_warnings(trocar_test_scenes)
 
 set(TROCAR_TEST_MODULES "")
 
-# trocar_test_module(<folder> LIBS <targets...> [WHOLE <target>]): test_<folder> from
-# tests/<folder>/*_test.cpp, linked with LIBS (and WHOLE as a whole archive, for libraries whose
-# cases register themselves at start-up). Extra settings live in tests/<folder>/module.cmake.
+# trocar_test_module(<folder> LIBS <targets...> [WHOLE <target>] [REQUIRES <targets...>]):
+# test_<folder> from tests/<folder>/*_test.cpp, linked with LIBS (and WHOLE as a whole archive, for
+# libraries whose cases register themselves at start-up); left out unless every LIBS, WHOLE and
+# REQUIRES target exists. Extra settings live in tests/<folder>/module.cmake.
 function(trocar_test_module module)
-  cmake_parse_arguments(ARG "" "WHOLE" "LIBS" ${ARGN})
-  foreach(_lib ${ARG_LIBS} ${ARG_WHOLE})
+  cmake_parse_arguments(ARG "" "WHOLE" "LIBS;REQUIRES" ${ARGN})
+  foreach(_lib ${ARG_LIBS} ${ARG_WHOLE} ${ARG_REQUIRES})
     if(NOT TARGET ${_lib})
       message(STATUS "tests/${module}: left out (this configuration has no ${_lib})")
       return()
@@ -58,7 +59,7 @@ trocar_test_module(param    LIBS trocar_param trocar_mesh trocar_bench)
 # the validation cases, the stress catalogue and the accuracy study (bench/)
 trocar_test_module(validation WHOLE trocar_bench)
 trocar_test_module(stress     WHOLE trocar_bench)
-trocar_test_module(accuracy   WHOLE trocar_bench)
+trocar_test_module(accuracy   WHOLE trocar_bench REQUIRES trocar_viewer)  # checks the plots too
 # the layers above the engine
 trocar_test_module(scripting LIBS trocar_scripting)
 trocar_test_module(metrics   LIBS trocar_metrics)

@@ -200,6 +200,7 @@ void plate_corner(const RunOptions& o, std::vector<RunRecord>* out) {
   for (RunRecord& r : accuracy::run_bullet_plate(reference, o)) out->push_back(r);
 }
 
+#if TROCAR_BENCH_PLOTS  // only the plots draw the front
 // Pareto front (minimise time and error) of the runs with finite numbers, sorted by time.
 std::vector<const RunRecord*> pareto(const std::vector<const RunRecord*>& runs) {
   std::vector<const RunRecord*> pts;
@@ -216,6 +217,7 @@ std::vector<const RunRecord*> pareto(const std::vector<const RunRecord*>& runs) 
   }
   return front;
 }
+#endif
 
 bool write_outputs(const std::string& dir, const std::vector<RunRecord>& runs, double total_s, bool quick) {
   // CSV
@@ -240,7 +242,10 @@ bool write_outputs(const std::string& dir, const std::vector<RunRecord>& runs, d
     auto num = [](double v) { return std::isfinite(v) ? fmt(v, "%.9g") : std::string("null"); };
     auto arr = [&](const std::vector<double>& v) {
       std::string o = "[";
-      for (std::size_t i = 0; i < v.size(); ++i) o += (i ? "," : "") + num(v[i]);
+      for (std::size_t i = 0; i < v.size(); ++i) {
+        if (i) o += ',';
+        o += num(v[i]);
+      }
       return o + "]";
     };
     f << "{\n  \"benchmark\": \"accuracy\",\n  \"quick\": " << (quick ? "true" : "false")
@@ -519,9 +524,10 @@ int run_accuracy(const std::vector<std::string>& args) {
     status = 1;
   }
 #else
-  std::fprintf(stderr, "trocar bench accuracy: built without trocar_vtk: no PNG plots\n");
+  std::fprintf(stderr, "trocar bench accuracy: built without the viewer (TROCAR_WITH_VTK=OFF): no PNG plots\n");
 #endif
-  std::printf("wrote %s/accuracy.{csv,json,md} and plots; %zu runs in %.1f s\n", out.c_str(), runs.size(), total_s);
+  std::printf("wrote %s/accuracy.{csv,json,md}%s; %zu runs in %.1f s\n", out.c_str(),
+              TROCAR_BENCH_PLOTS ? " and plots" : "", runs.size(), total_s);
   return status;
 }
 
