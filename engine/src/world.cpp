@@ -7,9 +7,11 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <optional>
 #include <set>
 #include <utility>
 
+#include "trocar/def_limits.h"
 #include "world_impl.h"
 
 namespace trocar {
@@ -20,6 +22,20 @@ std::atomic<std::uint32_t> g_world_serial{0};
 
 bool finite3(const Vec3& v) { return is_finite(v); }
 
+// the message if `v` is outside its bound (trocar/def_limits.h); `field` defaults to the key
+std::optional<std::string> out_of_bound(const Bound& b, double v, std::string_view field = {}) {
+  if (b.admits(v)) return std::nullopt;
+  return out_of_range(b, field.empty() ? std::string_view(b.key) : field, v);
+}
+
+// per component: "initial_tip.x 11 m is out of range [-10, 10] m"
+std::optional<std::string> out_of_bound3(const Bound& b, const Vec3& v, const std::string& field) {
+  static const char* const axis[3] = {".x", ".y", ".z"};
+  for (int k = 0; k < 3; ++k)
+    if (!b.admits(v[k])) return out_of_range(b, field + axis[k], v[k]);
+  return std::nullopt;
+}
+
 Error obj_error(const char* kind, const std::string& name, std::size_t index, const std::string& what) {
   std::string where(kind);
   if (name.empty()) {
@@ -29,9 +45,6 @@ Error obj_error(const char* kind, const std::string& name, std::size_t index, co
   }
   return make_error(std::move(where), what);
 }
-
-bool positive(double v) { return std::isfinite(v) && v > 0.0; }
-bool non_negative(double v) { return std::isfinite(v) && v >= 0.0; }
 
 Vec3 normalized(const Vec3& v) {
   const double n = norm(v);
@@ -61,9 +74,10 @@ Result<World> create_world(WorldDef def) {
   w->serial = ++g_world_serial;
   if (w->serial == 0) w->serial = ++g_world_serial;  // 0 is the null world
 
-  if (!finite3(def.gravity)) return make_error("world", "gravity must be finite");
-  if (!(def.max_tool_travel >= 0.0) || !std::isfinite(def.max_tool_travel))
-    return make_error("world", "max_tool_travel must be >= 0");
+  // every number against its bound in trocar/def_limits.h (the scenario loader checks the same)
+  namespace L = limits;
+  if (auto m = out_of_bound3(L::world.gravity, def.gravity, "gravity")) return make_error("world", *m);
+  if (auto m = out_of_bound(L::world.max_tool_travel, def.max_tool_travel)) return make_error("world", *m);
   if (def.max_collision_substeps < 1) return make_error("world", "max_collision_substeps must be >= 1");
 
   // tissues
@@ -75,16 +89,24 @@ Result<World> create_world(WorldDef def) {
     if (td.model.name.empty()) td.model.name = td.name;
     if (Result<void> r = validate_model(td.model); !r.ok())
       return obj_error("tissue", td.name, i, "model: " + r.error().message());
-    if (td.settings.substeps < 1) return obj_error("tissue", td.name, i, "settings.substeps must be >= 1");
-    if (!std::isfinite(td.gravity_scale)) return obj_error("tissue", td.name, i, "gravity_scale must be finite");
+    for (std::size_t n = 0; n < td.model.node_rest_pos.size(); ++n) {
+      const Vec3& p = td.model.node_rest_pos[n];
+      if (!(L::world.coordinate.admits(p.x) && L::world.coordinate.admits(p.y) && L::world.coordinate.admits(p.z)))
+        return obj_error("tissue", td.name, i,
+                         *out_of_bound3(L::world.coordinate, p, "node_rest_pos[" + std::to_string(n) + "]"));
+    }
+    if (auto m = out_of_bound(L::tissue.substeps, td.settings.substeps)) return obj_error("tissue", td.name, i, *m);
+    if (auto m = out_of_bound(L::tissue.gravity_scale, td.gravity_scale)) return obj_error("tissue", td.name, i, *m);
     if (td.display_color[0] >= 0.0f)
       for (float c : td.display_color)
         if (!(c >= 0.0f && c <= 1.0f))
           return obj_error("tissue", td.name, i, "display_color components must be in [0, 1]");
-    if (!non_negative(td.contact_stiffness)) return obj_error("tissue", td.name, i, "contact_stiffness must be >= 0");
-    if (!non_negative(td.contact_damping)) return obj_error("tissue", td.name, i, "contact_damping must be >= 0");
-    if (!non_negative(td.contact_margin)) return obj_error("tissue", td.name, i, "contact_margin must be >= 0");
-    if (!non_negative(td.tear_strain)) return obj_error("tissue", td.name, i, "tear_strain must be >= 0");
+    const std::pair<const Bound*, double> numbers[] = {
+        {&L::tissue.contact_stiffness, td.contact_stiffness}, {&L::tissue.contact_damping, td.contact_damping},
+        {&L::tissue.contact_margin, td.contact_margin},       {&L::tissue.tear_strain, td.tear_strain},
+        {&L::tissue.tear_duration, td.tear_duration}};
+    for (const auto& [b, v] : numbers)
+      if (auto m = out_of_bound(*b, v)) return obj_error("tissue", td.name, i, *m);
   }
   auto tissue_index = [&def](const std::string& name) -> std::int32_t {
     for (std::size_t i = 0; i < def.tissues.size(); ++i)
@@ -99,8 +121,8 @@ Result<World> create_world(WorldDef def) {
     if (a < 0) return obj_error("attachment", ad.name, i, "tissue_a: unknown tissue '" + ad.tissue_a + "'");
     if (b < 0) return obj_error("attachment", ad.name, i, "tissue_b: unknown tissue '" + ad.tissue_b + "'");
     if (a == b) return obj_error("attachment", ad.name, i, "tissue_a and tissue_b must differ");
-    if (!non_negative(ad.stiffness)) return obj_error("attachment", ad.name, i, "stiffness must be >= 0");
-    if (!non_negative(ad.damping)) return obj_error("attachment", ad.name, i, "damping must be >= 0");
+    if (auto m = out_of_bound(L::attachment.stiffness, ad.stiffness)) return obj_error("attachment", ad.name, i, *m);
+    if (auto m = out_of_bound(L::attachment.damping, ad.damping)) return obj_error("attachment", ad.name, i, *m);
     const std::int32_t na = def.tissues[static_cast<std::size_t>(a)].model.node_count();
     const std::int32_t nb = def.tissues[static_cast<std::size_t>(b)].model.node_count();
     for (std::size_t k = 0; k < ad.node_pairs.size(); ++k) {
@@ -122,33 +144,37 @@ Result<World> create_world(WorldDef def) {
     const InstrumentDef& d = def.instruments[i];
     if (d.name.empty()) return obj_error("instrument", d.name, i, "name is required");
     if (!names.insert(d.name).second) return obj_error("instrument", d.name, i, "duplicate name");
-    if (!finite3(d.port)) return obj_error("instrument", d.name, i, "port must be finite");
-    if (!positive(d.shaft_length)) return obj_error("instrument", d.name, i, "shaft_length must be > 0");
-    if (!positive(d.shaft_radius)) return obj_error("instrument", d.name, i, "shaft_radius must be > 0");
-    if (!positive(d.jaw_length)) return obj_error("instrument", d.name, i, "jaw_length must be > 0");
-    if (!positive(d.jaw_radius)) return obj_error("instrument", d.name, i, "jaw_radius must be > 0");
-    if (!(d.jaw_opening >= 0.0 && d.jaw_opening < 3.0))
-      return obj_error("instrument", d.name, i, "jaw_opening must be in [0, 3) rad");
-    if (!positive(d.motion_scale)) return obj_error("instrument", d.name, i, "motion_scale must be > 0");
-    if (!finite3(d.initial_tip) || norm(d.initial_tip - d.port) < 1e-3)
+    if (auto m = out_of_bound3(L::world.coordinate, d.port, "port")) return obj_error("instrument", d.name, i, *m);
+    const std::pair<const Bound*, double> numbers[] = {
+        {&L::instrument.shaft_length, d.shaft_length}, {&L::instrument.shaft_radius, d.shaft_radius},
+        {&L::instrument.jaw_length, d.jaw_length},     {&L::instrument.jaw_radius, d.jaw_radius},
+        {&L::instrument.jaw_opening, d.jaw_opening},   {&L::instrument.motion_scale, d.motion_scale}};
+    for (const auto& [b, v] : numbers)
+      if (auto m = out_of_bound(*b, v)) return obj_error("instrument", d.name, i, *m);
+    if (auto m = out_of_bound3(L::world.coordinate, d.initial_tip, "initial_tip"))
+      return obj_error("instrument", d.name, i, *m);
+    if (norm(d.initial_tip - d.port) < 1e-3)
       return obj_error("instrument", d.name, i, "initial_tip must be finite and at least 1 mm from the port");
     if (norm(d.initial_tip - d.port) >= d.shaft_length + d.jaw_length)
       return obj_error("instrument", d.name, i, "initial_tip is farther from the port than the instrument is long");
-    if (!non_negative(d.grasp_stiffness)) return obj_error("instrument", d.name, i, "grasp_stiffness must be >= 0");
-    if (!non_negative(d.grasp_damping)) return obj_error("instrument", d.name, i, "grasp_damping must be >= 0");
-    if (!non_negative(d.grasp_margin)) return obj_error("instrument", d.name, i, "grasp_margin must be >= 0");
-    if (!non_negative(d.force_threshold)) return obj_error("instrument", d.name, i, "force_threshold must be >= 0");
+    const std::pair<const Bound*, double> grasp[] = {
+        {&L::instrument.grasp_stiffness, d.grasp_stiffness}, {&L::instrument.grasp_damping, d.grasp_damping},
+        {&L::instrument.grasp_margin, d.grasp_margin},       {&L::instrument.force_threshold, d.force_threshold}};
+    for (const auto& [b, v] : grasp)
+      if (auto m = out_of_bound(*b, v)) return obj_error("instrument", d.name, i, *m);
   }
 
   // camera
   if (def.camera.present) {
     const CameraDef& c = def.camera;
-    if (!finite3(c.port)) return make_error("camera", "port must be finite");
-    if (!finite3(c.direction) || norm(c.direction) < 1e-12) return make_error("camera", "direction must be non-zero");
-    if (!finite3(c.up) || norm(cross(c.up, c.direction)) < 1e-9)
+    if (auto m = out_of_bound3(L::world.coordinate, c.port, "port")) return make_error("camera", *m);
+    if (auto m = out_of_bound3(L::camera.direction, c.direction, "direction")) return make_error("camera", *m);
+    if (norm(c.direction) < 1e-12) return make_error("camera", "direction must be non-zero");
+    if (auto m = out_of_bound3(L::camera.direction, c.up, "up")) return make_error("camera", *m);
+    if (norm(cross(c.up, c.direction)) < 1e-9)
       return make_error("camera", "up must be non-zero and not parallel to direction");
-    if (!(c.scope_angle >= 0.0 && c.scope_angle < 1.6)) return make_error("camera", "scope_angle must be in [0, 1.6) rad");
-    if (!(c.fov > 0.0 && c.fov < 3.1)) return make_error("camera", "fov must be in (0, 3.1) rad");
+    if (auto m = out_of_bound(L::camera.scope_angle, c.scope_angle)) return make_error("camera", *m);
+    if (auto m = out_of_bound(L::camera.fov, c.fov)) return make_error("camera", *m);
   }
 
   // regions
@@ -169,14 +195,16 @@ Result<World> create_world(WorldDef def) {
                            "nodes[" + std::to_string(k) + "] = " + std::to_string(r.nodes[k]) +
                                " out of range for tissue '" + r.tissue + "' (" + std::to_string(nn) + " nodes)");
     } else if (r.shape == RegionShape::kBox) {
-      if (!finite3(r.box_min) || !finite3(r.box_max) || r.box_min.x > r.box_max.x ||
-          r.box_min.y > r.box_max.y || r.box_min.z > r.box_max.z)
+      if (auto m = out_of_bound3(L::world.coordinate, r.box_min, "box_min")) return obj_error("region", r.name, i, *m);
+      if (auto m = out_of_bound3(L::world.coordinate, r.box_max, "box_max")) return obj_error("region", r.name, i, *m);
+      if (r.box_min.x > r.box_max.x || r.box_min.y > r.box_max.y || r.box_min.z > r.box_max.z)
         return obj_error("region", r.name, i, "box_min must be <= box_max (finite)");
     } else {
-      if (!finite3(r.center) || !positive(r.radius)) return obj_error("region", r.name, i, "sphere needs a finite center and radius > 0");
+      if (auto m = out_of_bound3(L::world.coordinate, r.center, "center")) return obj_error("region", r.name, i, *m);
+      if (auto m = out_of_bound(L::region.radius, r.radius)) return obj_error("region", r.name, i, *m);
     }
-    if (!non_negative(r.tip_tolerance)) return obj_error("region", r.name, i, "tip_tolerance must be >= 0");
-    if (!non_negative(r.cover_radius)) return obj_error("region", r.name, i, "cover_radius must be >= 0");
+    if (auto m = out_of_bound(L::region.tip_tolerance, r.tip_tolerance)) return obj_error("region", r.name, i, *m);
+    if (auto m = out_of_bound(L::region.cover_radius, r.cover_radius)) return obj_error("region", r.name, i, *m);
   }
 
   // ---- build the runtime ----

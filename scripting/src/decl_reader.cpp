@@ -147,6 +147,39 @@ long DeclReader::integer(const char* key, long fallback, long lo, long hi) const
   return static_cast<long>(v);
 }
 
+double DeclReader::bounded(const char* key, double fallback, const Bound& b) const {
+  if (!has(key)) return fallback;
+  const double v = number(key, fallback);
+  if (!b.admits(v)) {
+    problem(what_ + ": " + out_of_range(b, key, v));
+    return fallback;
+  }
+  return v;
+}
+
+long DeclReader::bounded_integer(const char* key, long fallback, const Bound& b) const {
+  if (!has(key)) return fallback;
+  // within long, so the bound reports the range (every integer bound is far inside it)
+  const long v = integer(key, fallback, -(1L << 52), 1L << 52);
+  if (!b.admits(static_cast<double>(v))) {
+    problem(what_ + ": " + out_of_range(b, key, static_cast<double>(v)));
+    return fallback;
+  }
+  return v;
+}
+
+Vec3 DeclReader::bounded_vec3(const char* key, const Vec3& fallback, const Bound& component) const {
+  if (!has(key)) return fallback;
+  const Vec3 v = vec3(key, fallback);
+  static const char* const axis[3] = {".x", ".y", ".z"};
+  for (int k = 0; k < 3; ++k)
+    if (!component.admits(v[k])) {
+      problem(what_ + ": " + out_of_range(component, std::string(key) + axis[k], v[k]));
+      return fallback;
+    }
+  return v;
+}
+
 bool DeclReader::boolean(const char* key, bool fallback) const {
   if (!push(key)) return fallback;
   const bool ok = lua_type(L_, -1) == LUA_TBOOLEAN;

@@ -9,6 +9,7 @@
 
 #include <lua.hpp>
 
+#include "trocar/def_limits.h"
 #include "trocar/lua/scenario.h"
 #include "trocar/lua/schema.h"
 
@@ -30,6 +31,13 @@ class DeclReader {
   double positive(const char* key, double fallback) const { return number_in(key, fallback, 0, true, 1e300, false); }
   double non_negative(const char* key, double fallback) const { return number_in(key, fallback, 0, false, 1e300, false); }
   long integer(const char* key, long fallback, long lo, long hi) const;
+  /// A number within its bound (trocar/def_limits.h): absent -> fallback; out of range ->
+  /// "<what>: <key> <value> <unit> is out of range <range>", the tail create_world() reports.
+  double bounded(const char* key, double fallback, const Bound& b) const;
+  /// An integer within its bound (as bounded(); not an integer is reported as by integer()).
+  long bounded_integer(const char* key, long fallback, const Bound& b) const;
+  /// A point whose components are within `component` (reported as "<key>.x ...").
+  Vec3 bounded_vec3(const char* key, const Vec3& fallback, const Bound& component) const;
   bool boolean(const char* key, bool fallback) const;
   std::string string(const char* key, const std::string& fallback = "") const;
   Vec3 vec3(const char* key, const Vec3& fallback) const;

@@ -72,17 +72,17 @@ std::vector<DeclSpec> make_specs() {
         {"spacing", "number", true, "m"}}},
       {"material", false,
        {{"base", "string", false, "library material this one starts from"},
-        {"E", "number", false, "Pa, Young's modulus (> 0)"},
-        {"nu", "number", false, "Poisson's ratio (-1 < nu < 0.5)"},
-        {"density", "number", false, "kg/m^3 (> 0)"},
-        {"thickness", "number", false, "m, membranes and plates (>= 0)"},
-        {"damping", "number", false, "1/s, node damping per unit mass (>= 0)"},
+        {"E", "number", false, "Pa, Young's modulus"},
+        {"nu", "number", false, "Poisson's ratio"},
+        {"density", "number", false, "kg/m^3"},
+        {"thickness", "number", false, "m, membranes and plates"},
+        {"damping", "number", false, "1/s, node damping per unit mass"},
         {"tear_strain", "number", false, "engineering strain counted as damage (0 = never)"},
         {"description", "string", false, "where the numbers come from"}}},
       {"box", false,
        {{"min", "vec3", true, "m, lower corner"}, {"max", "vec3", true, "m, upper corner"}}},
       {"sphere", false,
-       {{"center", "vec3", true, "m"}, {"radius", "number", true, "m (> 0)"}}},
+       {{"center", "vec3", true, "m"}, {"radius", "number", true, "m"}}},
       {"region", true,
        {{"tissue", "string", false, "tissue whose nodes the region selects"},
         {"box", "table", false, "axis-aligned box (see box)"},
@@ -190,6 +190,61 @@ std::vector<DeclSpec> make_specs() {
 const std::vector<DeclSpec>& declaration_specs() {
   static const std::vector<DeclSpec> specs = make_specs();
   return specs;
+}
+
+const Bound* key_bound(const std::string& kind, const std::string& key) {
+  using namespace limits;
+  struct Entry {
+    const char* kind;
+    const char* key;
+    const Bound* bound;
+  };
+  static const Entry entries[] = {
+      {"scenario", "gravity", &world.gravity},
+      {"scenario", "max_tool_travel", &world.max_tool_travel},
+      {"tissue", "origin", &world.coordinate},
+      {"tissue", "substeps", &tissue.substeps},
+      {"tissue", "gravity_scale", &tissue.gravity_scale},
+      {"tissue", "contact_stiffness", &tissue.contact_stiffness},
+      {"tissue", "contact_damping", &tissue.contact_damping},
+      {"tissue", "contact_margin", &tissue.contact_margin},
+      {"tissue", "tear_strain", &tissue.tear_strain},
+      {"tissue", "tear_duration", &tissue.tear_duration},
+      {"material", "E", &material.E},
+      {"material", "nu", &material.nu},
+      {"material", "density", &material.density},
+      {"material", "thickness", &material.thickness},
+      {"material", "damping", &material.damping},
+      {"material", "tear_strain", &material.tear_strain},
+      {"box", "min", &world.coordinate},
+      {"box", "max", &world.coordinate},
+      {"sphere", "center", &world.coordinate},
+      {"sphere", "radius", &region.radius},
+      {"region", "tip_tolerance", &region.tip_tolerance},
+      {"region", "cover_radius", &region.cover_radius},
+      {"attachment", "stiffness", &attachment.stiffness},
+      {"attachment", "damping", &attachment.damping},
+      {"port", "position", &world.coordinate},
+      {"instrument", "tip", &world.coordinate},
+      {"instrument", "shaft_length", &instrument.shaft_length},
+      {"instrument", "shaft_radius", &instrument.shaft_radius},
+      {"instrument", "jaw_length", &instrument.jaw_length},
+      {"instrument", "jaw_radius", &instrument.jaw_radius},
+      {"instrument", "jaw_opening", &instrument.jaw_opening},
+      {"instrument", "motion_scale", &instrument.motion_scale},
+      {"instrument", "grasp_stiffness", &instrument.grasp_stiffness},
+      {"instrument", "grasp_damping", &instrument.grasp_damping},
+      {"instrument", "grasp_margin", &instrument.grasp_margin},
+      {"instrument", "force_threshold", &instrument.force_threshold},
+      {"camera", "position", &world.coordinate},
+      {"camera", "direction", &camera.direction},
+      {"camera", "up", &camera.direction},
+      {"camera", "scope_angle", &camera.scope_angle},
+      {"camera", "fov", &camera.fov},
+  };
+  for (const Entry& e : entries)
+    if (kind == e.kind && key == e.key) return e.bound;
+  return nullptr;
 }
 
 const DeclSpec* find_spec(const std::string& kind) {

@@ -59,7 +59,7 @@ TEST_CASE("validate_material rejects impossible materials") {
                                                    Catch::Contains("poisson_ratio"));
   m = good;
   m.young_modulus = 0.0;
-  CHECK_THAT(message_of(validate_material(m)), Catch::Contains("young_modulus must be > 0"));
+  CHECK_THAT(message_of(validate_material(m)), Catch::Contains("young_modulus 0 Pa is out of range (0, 1e+12] Pa"));
   m = good;
   m.density = -3.0;
   CHECK_THAT(message_of(validate_material(m)), Catch::Contains("density"));

@@ -12,6 +12,7 @@
 
 #include "scenario_test_util.h"
 #include "trocar/lua/effects.h"
+#include "trocar/def_limits.h"
 #include "trocar/lua/schema.h"
 
 using namespace trocar::lua;
@@ -25,6 +26,12 @@ std::string read_doc() {
   return ss.str();
 }
 
+std::string trim(const std::string& s) {
+  const auto a = s.find_first_not_of(' ');
+  if (a == std::string::npos) return "";
+  return s.substr(a, s.find_last_not_of(' ') - a + 1);
+}
+
 // text between the first pair of backticks of a table row's first cell
 std::string first_code(const std::string& row) {
   const auto a = row.find('`');
@@ -35,6 +42,7 @@ std::string first_code(const std::string& row) {
 
 struct Reference {
   std::map<std::string, std::map<std::string, bool>> keys;  // kind -> key -> required
+  std::map<std::string, std::map<std::string, std::string>> ranges;  // kind -> key -> range cell
   std::set<std::string> declarations, handlers, sim, effects;
 };
 
@@ -57,13 +65,14 @@ Reference parse_reference(const std::string& doc) {
     if (line.rfind("| `", 0) != 0) continue;
     const std::string code = first_code(line);
     if (section == "Declarations" && !heading.empty()) {
-      // | `key` | type | yes/no | meaning |
+      // | `key` | type | yes/no | meaning | range |
       std::vector<std::string> cells;
       std::string cell;
       std::istringstream cs(line.substr(1));
       while (std::getline(cs, cell, '|')) cells.push_back(cell);
-      REQUIRE(cells.size() >= 4);
+      REQUIRE(cells.size() >= 5);
       ref.keys[heading][code] = cells[2].find("yes") != std::string::npos;
+      ref.ranges[heading][code] = trim(cells[4]);
     } else if (section == "Functions") {
       const std::string name = code.substr(0, code.find_first_of(" ("));
       if (heading == "Declaration functions") ref.declarations.insert(name);
@@ -127,4 +136,23 @@ TEST_CASE("reference: every function in docs/authoring.md is bound and every bou
   // the only expected problem is the missing tissue-free scene? no: a scene without tissues is valid
   INFO(test::all_problems(r));
   CHECK(r.ok());
+}
+
+TEST_CASE("reference: the documented ranges are the engine's bounds table, and every bound is documented",
+          "[lua][docs]") {
+  const Reference ref = parse_reference(read_doc());
+  std::set<const trocar::Bound*> documented;
+  for (const DeclSpec& spec : declaration_specs())
+    for (const KeySpec& k : spec.keys) {
+      INFO(spec.kind << "." << k.name);
+      const trocar::Bound* b = key_bound(spec.kind, k.name);
+      REQUIRE(ref.ranges.count(spec.kind) == 1);
+      REQUIRE(ref.ranges.at(spec.kind).count(k.name) == 1);
+      CHECK(ref.ranges.at(spec.kind).at(k.name) == (b ? trocar::range_text(*b) : std::string()));
+      if (b) documented.insert(b);
+    }
+  for (const trocar::BoundEntry& e : trocar::all_bounds()) {
+    INFO("bound " << e.decl << "." << e.bound->key);
+    CHECK(documented.count(e.bound) == 1);
+  }
 }

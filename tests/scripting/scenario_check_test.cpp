@@ -56,8 +56,8 @@ TEST_CASE("check: out-of-range values, unknown material, missing mesh and missin
   REQUIRE_FALSE(r.ok());
   const std::string all = test::all_problems(r);
   INFO(all);
-  CHECK(contains(all, "t.lua:2: tissue 'a' material: nu = 0.5 is out of range (must be in (-1, 0.5))"));
-  CHECK(contains(all, "t.lua:3: tissue 'b' material: E = 0 is out of range (must be > 0)"));
+  CHECK(contains(all, "t.lua:2: tissue 'a' material: nu 0.5 is out of range (-1, 0.5)"));
+  CHECK(contains(all, "t.lua:3: tissue 'b' material: E 0 Pa is out of range (0, 1e+12] Pa"));
   CHECK(contains(all, "t.lua:4: tissue 'c': unknown material 'peritonium' (not in assets/materials.lua); "
                       "did you mean 'peritoneum'?"));
   CHECK(contains(all, "t.lua:5: tissue 'd': mesh file 'assets/no_such_mesh.msh' not found"));

@@ -29,7 +29,7 @@ TEST_CASE("create_world: errors name the object and the field") {
   {
     WorldDef d = two_tissue_def();
     d.instruments[0].shaft_radius = 0.0;
-    CHECK(error_of(std::move(d)) == "instrument 'grasper': shaft_radius must be > 0");
+    CHECK(error_of(std::move(d)) == "instrument 'grasper': shaft_radius 0 m is out of range (0, 0.01] m");
   }
   {
     WorldDef d = two_tissue_def();

@@ -17,8 +17,9 @@ struct Material {
   double tear_strain = 0.0;     // engineering strain at which a spring counts as torn; 0 = never
 };
 
-/// Rejects impossible materials with a message naming the material and field:
-/// E <= 0 or non-finite, nu outside (-1, 0.5), density <= 0, thickness < 0, negative damping.
+/// Rejects impossible materials with a message naming the material and field: every number must
+/// lie within its bound in trocar/def_limits.h (limits::material: E in (0, 1e12] Pa, nu in
+/// (-1, 0.5), ...), which the scenario loader checks too.
 Result<void> validate_material(const Material& material);
 
 /// Shear modulus G = E / (2 (1 + nu)), Pa.

@@ -2,11 +2,14 @@
 //
 // One table drives three things: the checks in load_scenario() (unknown keys with a suggestion,
 // missing required keys), the reference in docs/authoring.md (a test compares the two), and the
-// list of declaration functions bound into the scenario's Lua state.
+// list of declaration functions bound into the scenario's Lua state. The numeric ranges come from
+// the engine's bounds table (trocar/def_limits.h, see key_bound()), which create_world() checks too.
 #pragma once
 
 #include <string>
 #include <vector>
+
+#include "trocar/def_limits.h"
 
 namespace trocar::lua {
 
@@ -29,6 +32,10 @@ struct DeclSpec {
 const std::vector<DeclSpec>& declaration_specs();
 /// nullptr if unknown.
 const DeclSpec* find_spec(const std::string& kind);
+/// The bound (trocar/def_limits.h) the loader reads `key` of `kind` against, or nullptr if the key
+/// has none there (strings, names, or a loader-only range given in the key's doc). For a vec3 it
+/// bounds each component. docs/authoring.md lists these ranges; a test compares them.
+const Bound* key_bound(const std::string& kind, const std::string& key);
 /// Names of the top-level declaration functions (scenario, tissue, ...).
 std::vector<std::string> declaration_functions();
 /// Names of the handler registration functions (on_contact, ...).
