@@ -181,7 +181,14 @@ void read_tissue(ScenePass& p, const Decl& d, std::size_t di) {
   if (build_geometry(r, ctx, problems, &model) && mat_ok && scheme_ok) {
     for (Vec3& q : model.node_rest_pos) q += origin;
     model.name = d.name;
-    auto rep = parameterize(model, mat, scheme);
+    // create_world bounds every rest node (a mesh's scale or a builder's spacing can put them far)
+    std::string far;
+    for (std::size_t n = 0; n < model.node_rest_pos.size() && far.empty(); ++n)
+      for (int k = 0; k < 3 && far.empty(); ++k)
+        if (const double v = model.node_rest_pos[n][k]; !limits::world.coordinate.admits(v))
+          far = out_of_range(limits::world.coordinate,
+                             "node " + std::to_string(n + 1) + " " + "xyz"[k], v);
+    auto rep = far.empty() ? parameterize(model, mat, scheme) : Result<ParameterizationReport>(make_error("", far));
     if (!rep.ok()) {
       r.problem(r.what() + ": " + rep.error().message());
     } else {

@@ -221,6 +221,13 @@ TEST_CASE("bounds: absurd physical inputs that used to pass are rejected", "[lua
     CHECK_FALSE(r.ok());
     CHECK(test::contains(test::all_problems(r), "is out of range"));
   }
+  // a builder's spacing can put rest nodes out of range as well: check says so, as create_world would
+  const LoadResult far = test::load(
+      "scenario { name = 'far' }\n"
+      "tissue 'wall' { material = 'abdominal-wall', model = 'wang-ch7', cubic = { nx = 3, ny = 3, nz = 2, spacing = 6 } }\n");
+  INFO(test::all_problems(far));
+  CHECK(test::contains(test::all_problems(far), "t.lua:2: tissue 'wall': node "));
+  CHECK(test::contains(test::all_problems(far), " 12 m is out of range [-10, 10] m"));
   // and in the engine, rest positions of a tissue too
   LoadResult base = test::load(scene("", ""));
   REQUIRE(base.ok());
