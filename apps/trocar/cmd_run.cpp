@@ -46,10 +46,10 @@ void print_report(const trocar::session::SessionResult& r) {
     for (const auto& reason : r.reasons) std::printf("  - %s\n", reason.c_str());
   }
   std::printf("\nsimulated %.2f s in %.2f s wall time (%.1fx real time), %llu physics steps, "
-              "step time median %.3f ms, p99 %.3f ms\n",
+              "step time median %.3f ms, p99 %.3f ms; Lua (procedure) per step median %.1f us, p99 %.1f us\n",
               r.sim_time, r.wall_time, r.wall_time > 0 ? r.sim_time / r.wall_time : 0.0,
               static_cast<unsigned long long>(r.physics_steps), r.step_time_median * 1e3,
-              r.step_time_p99 * 1e3);
+              r.step_time_p99 * 1e3, r.lua_time_median * 1e6, r.lua_time_p99 * 1e6);
   const auto& h = r.haptics;
   std::printf("haptic loop (%s): %llu ticks, period p50 %.3f ms, p99 %.3f ms, p99.9 %.3f ms, max %.3f ms, "
               "missed %.4f%%; max force sent %.2f N (device limit %.2f N)\n",

@@ -334,8 +334,8 @@ Result<World> create_world(WorldDef def) {
   w->ev_grasp.reserve(16);
   w->ev_release.reserve(16);
   w->ev_grasp_missed.reserve(16);
-  w->ev_strain.reserve(256);
-  w->ev_guard.reserve(16);
+  w->ev_tear.reserve(256);
+  w->ev_tissue_guard.reserve(16);
   w->ev_force.reserve(16);
   w->def = std::move(def);
   return World(std::move(w));
@@ -419,7 +419,7 @@ InstrumentInput World::input_for_tip(InstrumentId id, const Vec3& tip, double ro
 StepEvents World::events() const {
   const Impl& w = *impl_;
   return StepEvents{w.ev_contact_begin, w.ev_contact_end, w.ev_grasp, w.ev_release,
-                    w.ev_grasp_missed, w.ev_strain, w.ev_force, w.ev_guard};
+                    w.ev_grasp_missed, w.ev_tear, w.ev_force, w.ev_tissue_guard};
 }
 EventCounts World::event_counts() const { return impl_->counts; }
 EventCounts World::event_counts(InstrumentId id) const {

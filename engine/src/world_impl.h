@@ -177,9 +177,9 @@ struct World::Impl {
   std::vector<GraspEvent> ev_grasp;
   std::vector<ReleaseEvent> ev_release;
   std::vector<GraspMissedEvent> ev_grasp_missed;
-  std::vector<StrainOverLimitEvent> ev_strain;
+  std::vector<TearEvent> ev_tear;
   std::vector<ForceOverThresholdEvent> ev_force;
-  std::vector<TissueGuardEvent> ev_guard;
+  std::vector<TissueGuardEvent> ev_tissue_guard;
   EventCounts counts;
 
   TissueId tissue_id(std::int32_t i) const { return {static_cast<std::uint32_t>(i) + 1u, serial}; }

@@ -117,9 +117,9 @@ void World::Impl::update_strain_and_events(double dt) {
         // at least), and again only after it fell below
         const bool counts_as_tear = over && held_for >= static_cast<float>(t.tear_duration) - 1e-9f;
         if (counts_as_tear && t.spring_over[s] == 0) {
-          ev_strain.push_back({tissue_id(static_cast<std::int32_t>(ti)), static_cast<std::int32_t>(s),
+          ev_tear.push_back({tissue_id(static_cast<std::int32_t>(ti)), static_cast<std::int32_t>(s),
                                strain, time});
-          ++counts.strain_over_limit;
+          ++counts.tear;
           t.spring_over[s] = 1;
         }
         if (!over) t.spring_over[s] = 0;
@@ -137,9 +137,9 @@ WorldStepReport World::step(double dt) {
   w.ev_grasp.clear();
   w.ev_release.clear();
   w.ev_grasp_missed.clear();
-  w.ev_strain.clear();
+  w.ev_tear.clear();
   w.ev_force.clear();
-  w.ev_guard.clear();
+  w.ev_tissue_guard.clear();
   if (!(dt > 0.0) || !std::isfinite(dt)) {
     report.flags |= kStepBadInput;
     return report;
@@ -188,8 +188,8 @@ WorldStepReport World::step(double dt) {
         // the guard flags rejected steps and frozen tissues itself, so the haptic model fades out
         r = g.step;
         for (const GuardEvent& e : t.guard->events()) {
-          w.ev_guard.push_back({w.tissue_id(static_cast<std::int32_t>(ti)), e.action, e.cause, e.time});
-          ++w.counts.guard;
+          w.ev_tissue_guard.push_back({w.tissue_id(static_cast<std::int32_t>(ti)), e.action, e.cause, e.time});
+          ++w.counts.tissue_guard;
         }
         t.guard->clear_events();
       } else {

@@ -2,6 +2,8 @@
 // escapes beyond the BMP) and writer.
 #include "trocar/metrics/json.h"
 
+#include "trocar/json_writer.h"
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -40,43 +42,15 @@ Value& Value::push(Value v) {
   return items_.back();
 }
 
+// the text forms are the engine's header-only writer's (trocar/json_writer.h): one escaping and one
+// number format for every JSON the project writes
 std::string number_text(double d) {
-  if (!std::isfinite(d)) return "null";
-  if (d == std::floor(d) && std::fabs(d) < 1e15) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.0f", d);
-    return buf;
-  }
-  // the shortest of %.15g / %.17g that reads back to the same double
-  char buf[40];
-  for (int prec = 15; prec <= 17; ++prec) {
-    std::snprintf(buf, sizeof buf, "%.*g", prec, d);
-    if (std::strtod(buf, nullptr) == d) break;
-  }
-  return buf;
+  std::string out;
+  trocar::json::append_number(out, d);
+  return out;
 }
 
-void append_quoted(std::string& out, const std::string& s) {
-  out += '"';
-  for (unsigned char c : s) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\r': out += "\\r"; break;
-      case '\t': out += "\\t"; break;
-      default:
-        if (c < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", c);
-          out += buf;
-        } else {
-          out += static_cast<char>(c);
-        }
-    }
-  }
-  out += '"';
-}
+void append_quoted(std::string& out, const std::string& s) { trocar::json::append_quoted(out, s); }
 
 void Value::dump_to(std::string& out, int indent, int depth) const {
   auto newline = [&](int d) {
@@ -87,7 +61,7 @@ void Value::dump_to(std::string& out, int indent, int depth) const {
   switch (kind_) {
     case Kind::Null: out += "null"; break;
     case Kind::Bool: out += b_ ? "true" : "false"; break;
-    case Kind::Number: out += number_text(d_); break;
+    case Kind::Number: trocar::json::append_number(out, d_); break;
     case Kind::String: append_quoted(out, s_); break;
     case Kind::Array:
       out += '[';

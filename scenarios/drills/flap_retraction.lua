@@ -89,7 +89,7 @@ end
 local no_tear = {
   -- a tear is the engine's damage event: strain over the limit for the tissue's tear_duration
   -- (5 ms), so a one-step spike where a jaw touches a light sheet node does not count
-  when = function() return sim.count("tissue_damage") > 0 end,
+  when = function() return sim.count("tear") > 0 end,
   message = "the peritoneum tore (strain over the tear limit)",
   critical = true,
 }
@@ -143,7 +143,7 @@ on_grasp_missed(function(events)
   sim.hint("The jaws closed on nothing: aim for the edge of the flap.")
 end)
 
-on_force(function(events)
+on_force_over_threshold(function(events)
   for _, e in ipairs(events) do
     sim.emit("excess_force", { instrument = e.instrument, force = e.force })
   end
@@ -167,7 +167,7 @@ scoring {
       value = function() return misses end },
   },
   critical = {
-    { event = "tissue_damage", description = "the peritoneum tore (strain over the tear limit)" },
+    { event = "tear", description = "the peritoneum tore (strain over the tear limit)" },
   },
   settings = { force_threshold = 2.5 },
 }

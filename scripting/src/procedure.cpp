@@ -3,86 +3,161 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include <lua.hpp>
 
 #include "sim_binding.h"
+#include "trocar/json_writer.h"
 
 namespace trocar::lua {
 
-namespace {
-
-// one event as handlers see it: plain pointers into world-owned names, valid during dispatch
-struct EventView {
-  const char* instrument = nullptr;
-  const char* tissue = nullptr;
-  const char* step = nullptr;
-  const char* message = nullptr;
-  double time = 0.0;
-  double value = 0.0;         // force (N) or strain
-  double threshold = 0.0;
-  int nodes = -1;
-  int spring = -1;
-  int index = -1;             // step number (1-based)
-  const Vec3* tip = nullptr;
-};
-
-struct DispatchArgs {
-  const EventView* views = nullptr;
-  int count = 0;
-  const std::vector<LuaRef>* handlers = nullptr;
-  const char* value_name = nullptr;  // "force" or "strain"
-};
-
-void set_string(lua_State* L, const char* key, const char* v) {
-  if (!v) return;
-  lua_pushstring(L, v);
-  lua_setfield(L, -2, key);
+const char* message_kind_name(MessageKind kind) {
+  switch (kind) {
+    case MessageKind::kBanner: return "banner";
+    case MessageKind::kInfo: return "info";
+    case MessageKind::kProgress: return "progress";
+    case MessageKind::kStepStarted: return "step_started";
+    case MessageKind::kStepFinished: return "step_finished";
+    case MessageKind::kStepSkipped: return "step_skipped";
+    case MessageKind::kStepFailed: return "step_failed";
+    case MessageKind::kProcedureEnded: return "procedure_ended";
+    case MessageKind::kHint: return "hint";
+    case MessageKind::kWarning: return "warning";
+    case MessageKind::kError: return "error";
+  }
+  return "?";
 }
 
+namespace {
+
+// the procedure's own events as handlers see them (world events are passed as the engine's structs)
+struct StepView {               // step_start, step_complete, step_failed
+  const char* step = nullptr;
+  int index = 0;                // 1-based
+  const char* message = nullptr;  // step_failed only
+  double time = 0.0;
+};
+struct TimeView {               // tick, finish
+  double time = 0.0;
+};
+
+// Each event type's fields, written to a sink: LuaSink builds the table a handler gets, JsonSink
+// the recorded payload. The field names are the table's (event_kinds.h lua_fields / json_fields).
+template <class S> void fields(const ContactBeginEvent& e, S& s) {
+  s.instrument("instrument", e.instrument);
+  s.tissue("tissue", e.tissue);
+  s.integer("nodes", e.node_count);
+}
+template <class S> void fields(const ContactEndEvent& e, S& s) {
+  s.instrument("instrument", e.instrument);
+  s.tissue("tissue", e.tissue);
+}
+template <class S> void fields(const GraspEvent& e, S& s) {
+  s.instrument("instrument", e.instrument);
+  s.tissue("tissue", e.tissue);
+  s.integer("nodes", e.node_count);
+}
+template <class S> void fields(const ReleaseEvent& e, S& s) {
+  s.instrument("instrument", e.instrument);
+  s.tissue("tissue", e.tissue);
+  s.integer("nodes", e.node_count);
+}
+template <class S> void fields(const GraspMissedEvent& e, S& s) {
+  s.instrument("instrument", e.instrument);
+  s.point("tip", e.tip);  // Lua: tip = {x, y, z}; JSON: x, y, z
+}
+template <class S> void fields(const TearEvent& e, S& s) {
+  s.tissue("tissue", e.tissue);
+  s.index("spring", e.spring);  // Lua: 1-based
+  s.number("strain", e.strain);
+}
+template <class S> void fields(const ForceOverThresholdEvent& e, S& s) {
+  s.instrument("instrument", e.instrument);
+  s.number("force", e.force);
+  s.limit("threshold", e.threshold);  // Lua: only when set (> 0)
+}
+template <class S> void fields(const TissueGuardEvent& e, S& s) {
+  s.tissue("tissue", e.tissue);
+  s.text("action", guard_action_name(e.action));
+  s.integer("cause", static_cast<std::int64_t>(e.cause));
+}
+template <class S> void fields(const StepView& e, S& s) {
+  s.text("step", e.step);
+  s.integer("index", e.index);
+  if (e.message) s.text("message", e.message);
+}
+template <class S> void fields(const TimeView&, S&) {}
+
+// fields into the table on top of the stack; no C++ object with a destructor (Lua errors may jump)
+struct LuaSink {
+  lua_State* L;
+  const World* world;
+  void text(const char* key, const char* v) {
+    if (!v) return;
+    lua_pushstring(L, v);
+    lua_setfield(L, -2, key);
+  }
+  void instrument(const char* key, InstrumentId id) { text(key, world->name(id).c_str()); }
+  void tissue(const char* key, TissueId id) { text(key, world->name(id).c_str()); }
+  void integer(const char* key, std::int64_t v) {
+    lua_pushinteger(L, static_cast<lua_Integer>(v));
+    lua_setfield(L, -2, key);
+  }
+  void index(const char* key, std::int32_t i) { integer(key, static_cast<std::int64_t>(i) + 1); }
+  void number(const char* key, double v) {
+    lua_pushnumber(L, v);
+    lua_setfield(L, -2, key);
+  }
+  void limit(const char* key, double v) {
+    if (v > 0) number(key, v);
+  }
+  void point(const char* key, const Vec3& p) {
+    lua_createtable(L, 3, 0);
+    for (int k = 0; k < 3; ++k) {
+      lua_pushnumber(L, p[k]);
+      lua_rawseti(L, -2, k + 1);
+    }
+    lua_setfield(L, -2, key);
+  }
+};
+
+// fields into the recorded JSON payload (numbers with 6 decimals, as stored before)
+struct JsonSink {
+  json::ObjectWriter& w;
+  const World& world;
+  void text(const char* key, const char* v) { w.string(key, v ? v : ""); }
+  void instrument(const char* key, InstrumentId id) { w.string(key, world.name(id)); }
+  void tissue(const char* key, TissueId id) { w.string(key, world.name(id)); }
+  void integer(const char* key, std::int64_t v) { w.integer(key, v); }
+  void index(const char* key, std::int32_t i) { w.integer(key, i); }
+  void number(const char* key, double v) { w.fixed(key, v, 6); }
+  void limit(const char* key, double v) { w.fixed(key, v, 6); }
+  void point(const char*, const Vec3& p) { w.fixed("x", p.x, 6).fixed("y", p.y, 6).fixed("z", p.z, 6); }
+};
+
+template <class T>
+struct DispatchArgs {
+  const T* events = nullptr;
+  std::size_t count = 0;
+  const std::vector<LuaRef>* handlers = nullptr;
+  const World* world = nullptr;
+};
+
 // builds the event array and calls every handler with it; runs inside Sandbox::call's pcall
+template <class T>
 int dispatch_trampoline(lua_State* L) {
-  const auto* a = static_cast<const DispatchArgs*>(lua_touserdata(L, 1));
-  lua_createtable(L, a->count, 0);
+  const auto* a = static_cast<const DispatchArgs<T>*>(lua_touserdata(L, 1));
+  lua_createtable(L, static_cast<int>(a->count), 0);
   const int arr = lua_gettop(L);
-  for (int i = 0; i < a->count; ++i) {
-    const EventView& e = a->views[i];
+  LuaSink sink{L, a->world};
+  for (std::size_t i = 0; i < a->count; ++i) {
+    const T& e = a->events[i];
     lua_createtable(L, 0, 6);
     lua_pushnumber(L, e.time);
     lua_setfield(L, -2, "time");
-    set_string(L, "instrument", e.instrument);
-    set_string(L, "tissue", e.tissue);
-    set_string(L, "step", e.step);
-    set_string(L, "message", e.message);
-    if (e.nodes >= 0) {
-      lua_pushinteger(L, e.nodes);
-      lua_setfield(L, -2, "nodes");
-    }
-    if (e.spring >= 0) {
-      lua_pushinteger(L, e.spring + 1);
-      lua_setfield(L, -2, "spring");
-    }
-    if (e.index >= 0) {
-      lua_pushinteger(L, e.index);
-      lua_setfield(L, -2, "index");
-    }
-    if (a->value_name) {
-      lua_pushnumber(L, e.value);
-      lua_setfield(L, -2, a->value_name);
-      if (e.threshold > 0) {
-        lua_pushnumber(L, e.threshold);
-        lua_setfield(L, -2, "threshold");
-      }
-    }
-    if (e.tip) {
-      lua_createtable(L, 3, 0);
-      for (int k = 0; k < 3; ++k) {
-        lua_pushnumber(L, (*e.tip)[k]);
-        lua_rawseti(L, -2, k + 1);
-      }
-      lua_setfield(L, -2, "tip");
-    }
-    lua_rawseti(L, arr, i + 1);
+    fields(e, sink);
+    lua_rawseti(L, arr, static_cast<lua_Integer>(i) + 1);
   }
   for (const LuaRef& h : *a->handlers) {
     lua_rawgeti(L, LUA_REGISTRYINDEX, h.ref);
@@ -90,15 +165,6 @@ int dispatch_trampoline(lua_State* L) {
     lua_call(L, 1, 0);
   }
   return 0;
-}
-
-std::string json_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (static_cast<unsigned char>(c) >= 0x20) out += c;
-  }
-  return out;
 }
 
 // "[   1.23 s] " prefix of every printed line
@@ -113,12 +179,13 @@ std::string stamp(double t) {
 ProcedureRunner::ProcedureRunner(Scenario& scenario, World& world, Printer print)
     : scenario_(scenario), world_(world), print_(std::move(print)) {
   detail::set_runner(scenario_.sandbox().state(), this);
+  payload_.reserve(256);
 }
 
 ProcedureRunner::~ProcedureRunner() { detail::set_runner(scenario_.sandbox().state(), nullptr); }
 
-void ProcedureRunner::print(const std::string& line) {
-  if (print_) print_(line);
+void ProcedureRunner::print(MessageKind kind, const std::string& line) {
+  if (print_) print_(kind, line);
 }
 
 std::string ProcedureRunner::current_step_name() const {
@@ -134,12 +201,27 @@ std::string ProcedureRunner::context(const char* what) const {
   return c + ", " + t;
 }
 
+// the context is built only for an error: a call that succeeds allocates nothing here
+Result<void> ProcedureRunner::with_context(Result<void> r, const char* what) const {
+  if (r.ok()) return r;
+  return make_error("", r.error().message() + " (" + context(what) + ")");
+}
+
+void ProcedureRunner::record(EventKind kind, double t, const std::string& payload_json) {
+  events_.push_back(RunEvent{t, event_kind(kind).record, payload_json});
+  ++kind_counts_[static_cast<std::size_t>(kind)];
+}
+
 void ProcedureRunner::emit(const std::string& type, const std::string& payload_json) {
   events_.push_back(RunEvent{world_.time(), type, payload_json});
-  ++counts_[type];
+  if (const EventKindInfo* k = find_event_record(type))
+    ++kind_counts_[static_cast<std::size_t>(k->kind)];
+  else
+    ++counts_[type];
 }
 
 std::uint64_t ProcedureRunner::event_count(const std::string& type) const {
+  if (const EventKindInfo* k = find_event_record(type)) return kind_counts_[static_cast<std::size_t>(k->kind)];
   auto it = counts_.find(type);
   return it == counts_.end() ? 0 : it->second;
 }
@@ -150,9 +232,16 @@ std::vector<RunEvent> ProcedureRunner::take_events() {
   return out;
 }
 
+void ProcedureRunner::take_events(std::vector<RunEvent>& out) {
+  out.clear();
+  out.swap(events_);
+}
+
 void ProcedureRunner::show_hint(const std::string& text) {
-  print(stamp(world_.time()) + "  hint: " + text);
-  emit("hint", "{\"step\":\"" + json_escape(current_step_name()) + "\",\"text\":\"" + json_escape(text) + "\"}");
+  print(MessageKind::kHint, stamp(world_.time()) + "  hint: " + text);
+  json::ObjectWriter w(payload_);
+  w.string("step", current_step_name()).string("text", text);
+  record(EventKind::kHint, world_.time(), w.close());
 }
 
 void ProcedureRunner::request_failure(const std::string& message, bool critical) {
@@ -167,7 +256,7 @@ Result<void> ProcedureRunner::call_ref(const LuaRef& ref, int nargs, int nresult
   lua_rawgeti(L, LUA_REGISTRYINDEX, ref.ref);
   if (nargs > 0) lua_insert(L, -nargs - 1);
   scenario_.sandbox().set_time(world_.time());
-  return scenario_.sandbox().call(nargs, nresults, context(what));
+  return with_context(scenario_.sandbox().call(nargs, nresults), what);
 }
 
 Result<bool> ProcedureRunner::condition(const LuaRef& ref, const char* what) {
@@ -179,138 +268,46 @@ Result<bool> ProcedureRunner::condition(const LuaRef& ref, const char* what) {
   return v;
 }
 
-Result<void> ProcedureRunner::dispatch(HandlerKind kind, int count, void* views) {
-  const auto& handlers = scenario_.procedure.handlers[static_cast<int>(kind)];
+template <class T>
+Result<void> ProcedureRunner::dispatch(EventKind kind, const T* events, std::size_t count) {
+  const auto& handlers = scenario_.procedure.handlers[static_cast<std::size_t>(kind)];
   if (handlers.empty() || count == 0) return {};
-  DispatchArgs args;
-  args.views = static_cast<const EventView*>(views);
+  DispatchArgs<T> args;
+  args.events = events;
   args.count = count;
   args.handlers = &handlers;
-  if (kind == HandlerKind::kForce) args.value_name = "force";
-  if (kind == HandlerKind::kStrain) args.value_name = "strain";
+  args.world = &world_;
   lua_State* L = scenario_.sandbox().state();
-  lua_pushcfunction(L, dispatch_trampoline);
+  lua_pushcfunction(L, dispatch_trampoline<T>);
   lua_pushlightuserdata(L, &args);
   scenario_.sandbox().set_time(world_.time());
-  const std::string what = std::string("in on_") + handler_name(kind);
-  return scenario_.sandbox().call(1, 0, context(what.c_str()));
+  Result<void> r = scenario_.sandbox().call(1, 0);
+  if (r.ok()) return r;
+  return with_context(std::move(r), (std::string("in ") + event_kind(kind).handler).c_str());
 }
 
-Result<void> ProcedureRunner::dispatch_world_events() {
-  const StepEvents ev = world_.events();
-  std::vector<EventView> v;
-  auto iname = [&](InstrumentId id) { return world_.name(id).c_str(); };
-  auto tname = [&](TissueId id) { return world_.name(id).c_str(); };
-  char payload[256];
-
-  v.clear();
-  for (const ContactBeginEvent& e : ev.contact_begin) {
-    EventView x;
-    x.instrument = iname(e.instrument);
-    x.tissue = tname(e.tissue);
-    x.nodes = e.node_count;
-    x.time = e.time;
-    v.push_back(x);
-    std::snprintf(payload, sizeof payload, "{\"instrument\":\"%s\",\"tissue\":\"%s\",\"nodes\":%d}",
-                  x.instrument, x.tissue, e.node_count);
-    emit("contact_begin", payload);
+// one world kind: its events become records (kinds with a record name), then its handlers run
+template <class T>
+Result<void> ProcedureRunner::world_kind(EventKind kind, std::span<const T> events) {
+  if (event_kind(kind).record) {
+    for (const T& e : events) {
+      json::ObjectWriter w(payload_);
+      JsonSink sink{w, world_};
+      fields(e, sink);
+      record(kind, world_.time(), w.close());
+    }
   }
-  if (auto r = dispatch(HandlerKind::kContact, static_cast<int>(v.size()), v.data()); !r.ok()) return r;
+  return dispatch(kind, events.data(), events.size());
+}
 
-  v.clear();
-  for (const ContactEndEvent& e : ev.contact_end) {
-    EventView x;
-    x.instrument = iname(e.instrument);
-    x.tissue = tname(e.tissue);
-    x.time = e.time;
-    v.push_back(x);
-    std::snprintf(payload, sizeof payload, "{\"instrument\":\"%s\",\"tissue\":\"%s\"}", x.instrument, x.tissue);
-    emit("contact_end", payload);
-  }
-  if (auto r = dispatch(HandlerKind::kContactEnd, static_cast<int>(v.size()), v.data()); !r.ok()) return r;
-
-  v.clear();
-  for (const GraspEvent& e : ev.grasp) {
-    EventView x;
-    x.instrument = iname(e.instrument);
-    x.tissue = tname(e.tissue);
-    x.nodes = e.node_count;
-    x.time = e.time;
-    v.push_back(x);
-    std::snprintf(payload, sizeof payload, "{\"instrument\":\"%s\",\"tissue\":\"%s\",\"nodes\":%d}",
-                  x.instrument, x.tissue, e.node_count);
-    emit("grasp", payload);
-  }
-  if (auto r = dispatch(HandlerKind::kGrasp, static_cast<int>(v.size()), v.data()); !r.ok()) return r;
-
-  v.clear();
-  for (const ReleaseEvent& e : ev.release) {
-    EventView x;
-    x.instrument = iname(e.instrument);
-    x.tissue = tname(e.tissue);
-    x.nodes = e.node_count;
-    x.time = e.time;
-    v.push_back(x);
-    std::snprintf(payload, sizeof payload, "{\"instrument\":\"%s\",\"tissue\":\"%s\",\"nodes\":%d}",
-                  x.instrument, x.tissue, e.node_count);
-    emit("release", payload);
-  }
-  if (auto r = dispatch(HandlerKind::kRelease, static_cast<int>(v.size()), v.data()); !r.ok()) return r;
-
-  v.clear();
-  for (const GraspMissedEvent& e : ev.grasp_missed) {
-    EventView x;
-    x.instrument = iname(e.instrument);
-    x.tip = &e.tip;
-    x.time = e.time;
-    v.push_back(x);
-    std::snprintf(payload, sizeof payload, "{\"instrument\":\"%s\",\"x\":%.6f,\"y\":%.6f,\"z\":%.6f}",
-                  x.instrument, e.tip.x, e.tip.y, e.tip.z);
-    emit("grasp_missed", payload);
-  }
-  if (auto r = dispatch(HandlerKind::kGraspMissed, static_cast<int>(v.size()), v.data()); !r.ok()) return r;
-
-  v.clear();
-  for (const StrainOverLimitEvent& e : ev.strain_over_limit) {
-    EventView x;
-    x.tissue = tname(e.tissue);
-    x.spring = e.spring;
-    x.value = e.strain;
-    x.time = e.time;
-    v.push_back(x);
-    std::snprintf(payload, sizeof payload, "{\"tissue\":\"%s\",\"spring\":%d,\"strain\":%.6f}",
-                  x.tissue, e.spring, e.strain);
-    emit("tissue_damage", payload);
-  }
-  if (auto r = dispatch(HandlerKind::kStrain, static_cast<int>(v.size()), v.data()); !r.ok()) return r;
-
-  v.clear();
-  for (const ForceOverThresholdEvent& e : ev.force_over_threshold) {
-    EventView x;
-    x.instrument = iname(e.instrument);
-    x.value = e.force;
-    x.threshold = e.threshold;
-    x.time = e.time;
-    v.push_back(x);
-    std::snprintf(payload, sizeof payload, "{\"instrument\":\"%s\",\"force\":%.6f,\"threshold\":%.6f}",
-                  x.instrument, e.force, e.threshold);
-    emit("force_over_threshold", payload);
-  }
-  if (auto r = dispatch(HandlerKind::kForce, static_cast<int>(v.size()), v.data()); !r.ok()) return r;
-
-  // the engine's step guard (docs/stability.md): logged with the session, no Lua handler
-  for (const TissueGuardEvent& e : ev.guard) {
-    std::snprintf(payload, sizeof payload, "{\"tissue\":\"%s\",\"action\":\"%s\",\"cause\":%u}",
-                  tname(e.tissue), guard_action_name(e.action), static_cast<unsigned>(e.cause));
-    emit("tissue_guard", payload);
-  }
-
-  if (!scenario_.procedure.handlers[static_cast<int>(HandlerKind::kTick)].empty()) {
-    EventView x;
-    x.time = world_.time();
-    if (auto r = dispatch(HandlerKind::kTick, 1, &x); !r.ok()) return r;
-  }
-  return {};
+// the world's kinds in table order (TROCAR_WORLD_EVENT_KINDS), then on_tick
+Result<void> ProcedureRunner::dispatch_world_events(const StepEvents& ev) {
+#define TROCAR_DISPATCH_WORLD_KIND(name, type)                                              \
+  if (auto r = world_kind(event_kind(WorldEventKind::name).kind, ev.name); !r.ok()) return r;
+  TROCAR_WORLD_EVENT_KINDS(TROCAR_DISPATCH_WORLD_KIND)
+#undef TROCAR_DISPATCH_WORLD_KIND
+  const TimeView tick{world_.time()};
+  return dispatch(EventKind::kTick, &tick, 1);
 }
 
 Result<void> ProcedureRunner::start() {
@@ -329,18 +326,19 @@ Result<void> ProcedureRunner::begin_step(int index) {
   hints_shown_ = 0;
   next_check_ = step_t0_;
   const int n = static_cast<int>(scenario_.procedure.steps.size());
-  print(stamp(step_t0_) + "step " + std::to_string(index + 1) + "/" + std::to_string(n) +
-        " '" + st.name + "' started" + (attempts_ > 1 ? " (attempt " + std::to_string(attempts_) + ")" : "") +
-        ": " + st.instruction);
-  emit("step_begin", "{\"step\":\"" + json_escape(st.name) + "\",\"index\":" + std::to_string(index + 1) +
-                         ",\"attempt\":" + std::to_string(attempts_) + "}");
+  print(MessageKind::kStepStarted,
+        stamp(step_t0_) + "step " + std::to_string(index + 1) + "/" + std::to_string(n) + " '" + st.name +
+            "' started" + (attempts_ > 1 ? " (attempt " + std::to_string(attempts_) + ")" : "") + ": " +
+            st.instruction);
+  {
+    json::ObjectWriter w(payload_);
+    w.string("step", st.name).integer("index", index + 1).integer("attempt", attempts_);
+    record(EventKind::kStepStart, world_.time(), w.close());
+  }
   if (st.on_start.valid())
     if (auto r = call_ref(st.on_start, 0, 0, "in on_start"); !r.ok()) return r;
-  EventView x;
-  x.step = st.name.c_str();
-  x.index = index + 1;
-  x.time = world_.time();
-  if (auto r = dispatch(HandlerKind::kStepStart, 1, &x); !r.ok()) return r;
+  const StepView x{st.name.c_str(), index + 1, nullptr, world_.time()};
+  if (auto r = dispatch(EventKind::kStepStart, &x, 1); !r.ok()) return r;
   return handle_pending_failure();
 }
 
@@ -353,28 +351,30 @@ Result<void> ProcedureRunner::end_step(bool completed, bool skipped, const std::
   const std::string head = stamp(t) + "step " + std::to_string(current_ + 1) + " '" + st.name + "' ";
 
   if (completed) {
-    print(head + "completed in " + dur);
-    emit("step_end", "{\"step\":\"" + json_escape(st.name) + "\",\"completed\":true}");
+    print(MessageKind::kStepFinished, head + "completed in " + dur);
+    {
+      json::ObjectWriter w(payload_);
+      w.string("step", st.name).boolean("completed", true);
+      record(EventKind::kStepEnd, world_.time(), w.close());
+    }
     if (st.on_complete.valid())
       if (auto r = call_ref(st.on_complete, 0, 0, "in on_complete"); !r.ok()) return r;
-    EventView x;
-    x.step = st.name.c_str();
-    x.index = current_ + 1;
-    x.time = t;
-    if (auto r = dispatch(HandlerKind::kStepComplete, 1, &x); !r.ok()) return r;
+    const StepView x{st.name.c_str(), current_ + 1, nullptr, t};
+    if (auto r = dispatch(EventKind::kStepComplete, &x, 1); !r.ok()) return r;
   } else if (skipped) {
-    print(head + "skipped (optional): " + failure);
-    emit("step_end", "{\"step\":\"" + json_escape(st.name) + "\",\"completed\":false,\"skipped\":true}");
+    print(MessageKind::kStepSkipped, head + "skipped (optional): " + failure);
+    json::ObjectWriter w(payload_);
+    w.string("step", st.name).boolean("completed", false).boolean("skipped", true);
+    record(EventKind::kStepEnd, world_.time(), w.close());
   } else {
-    print(head + (critical ? "FAILED (critical): " : "failed: ") + failure);
-    emit("step_failed", "{\"step\":\"" + json_escape(st.name) + "\",\"message\":\"" + json_escape(failure) +
-                            "\",\"critical\":" + (critical ? "true" : "false") + "}");
-    EventView x;
-    x.step = st.name.c_str();
-    x.index = current_ + 1;
-    x.message = failure.c_str();
-    x.time = t;
-    if (auto r = dispatch(HandlerKind::kStepFailed, 1, &x); !r.ok()) return r;
+    print(MessageKind::kStepFailed, head + (critical ? "FAILED (critical): " : "failed: ") + failure);
+    {
+      json::ObjectWriter w(payload_);
+      w.string("step", st.name).string("message", failure).boolean("critical", critical);
+      record(EventKind::kStepFailed, world_.time(), w.close());
+    }
+    const StepView x{st.name.c_str(), current_ + 1, failure.c_str(), t};
+    if (auto r = dispatch(EventKind::kStepFailed, &x, 1); !r.ok()) return r;
     // a repeatable step starts over (not after a critical failure)
     if (!critical && st.repeatable && attempts_ < st.max_attempts) {
       ++attempts_;
@@ -396,10 +396,9 @@ Result<void> ProcedureRunner::end_step(bool completed, bool skipped, const std::
   if (current_ + 1 < static_cast<int>(scenario_.procedure.steps.size())) return begin_step(current_ + 1);
   current_ = -1;
   finished_ = true;
-  print(stamp(t) + "procedure finished");
-  EventView x;
-  x.time = t;
-  return dispatch(HandlerKind::kFinish, 1, &x);
+  print(MessageKind::kProcedureEnded, stamp(t) + "procedure finished");
+  const TimeView x{t};
+  return dispatch(EventKind::kFinish, &x, 1);
 }
 
 Result<void> ProcedureRunner::handle_pending_failure() {
@@ -411,15 +410,19 @@ Result<void> ProcedureRunner::handle_pending_failure() {
   return end_step(false, false, pending_message_, pending_critical_);
 }
 
-Result<void> ProcedureRunner::after_step() {
+Result<void> ProcedureRunner::after_step() { return after_step(world_.events()); }
+
+Result<void> ProcedureRunner::after_step(const StepEvents& events) {
   if (finished_) return {};
   auto fail_script = [&](const Error& e) -> Result<void> {
     finished_ = true;
     reasons_.push_back("script error: " + e.message());
-    emit("script_error", "{\"message\":\"" + json_escape(e.message()) + "\"}");
+    json::ObjectWriter w(payload_);
+    w.string("message", e.message());
+    record(EventKind::kScriptError, world_.time(), w.close());
     return e;
   };
-  if (auto r = dispatch_world_events(); !r.ok()) return fail_script(r.error());
+  if (auto r = dispatch_world_events(events); !r.ok()) return fail_script(r.error());
   if (auto r = handle_pending_failure(); !r.ok()) return fail_script(r.error());
   if (finished_ || current_ < 0) return {};
 
@@ -492,10 +495,9 @@ Result<void> ProcedureRunner::finish(const std::string& reason) {
   if (finished_) return {};
   current_ = -1;
   finished_ = true;
-  print(stamp(world_.time()) + "procedure ended: " + reason);
-  EventView x;
-  x.time = world_.time();
-  return dispatch(HandlerKind::kFinish, 1, &x);
+  print(MessageKind::kProcedureEnded, stamp(world_.time()) + "procedure ended: " + reason);
+  const TimeView x{world_.time()};
+  return dispatch(EventKind::kFinish, &x, 1);
 }
 
 Result<std::vector<std::pair<std::string, double>>> ProcedureRunner::scenario_metrics() {

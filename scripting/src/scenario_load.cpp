@@ -18,14 +18,6 @@ std::string Problem::text() const {
   return file + ":" + std::to_string(line) + ": " + message;
 }
 
-const char* handler_name(HandlerKind kind) {
-  static const char* names[] = {"contact",       "contact_end",   "grasp",       "release",
-                                "grasp_missed",  "strain",        "force",       "step_start",
-                                "step_complete", "step_failed",   "tick",        "finish"};
-  const int i = static_cast<int>(kind);
-  return i >= 0 && i < static_cast<int>(HandlerKind::kCount) ? names[i] : "?";
-}
-
 Scenario::Scenario() = default;
 Scenario::~Scenario() {
   // the Lua state goes last: references in the defs die with it
@@ -114,11 +106,11 @@ int decl_unnamed(lua_State* L) {
   return 0;
 }
 
-// on_<kind>(function (events) ... end); upvalue kind
+// on_<kind>(function (events) ... end); upvalue the handler's name ("on_tear")
 int decl_handler(lua_State* L) {
   const char* kind = lua_tostring(L, lua_upvalueindex(1));
   if (lua_type(L, 1) != LUA_TFUNCTION)
-    return luaL_error(L, "on_%s needs a function: on_%s(function(events) ... end)", kind, kind);
+    return luaL_error(L, "%s needs a function: %s(function(events) ... end)", kind, kind);
   const char* src = nullptr;
   int line = 0;
   caller_location(L, &src, &line);
@@ -129,20 +121,26 @@ int decl_handler(lua_State* L) {
 // reading an undefined global is an error with a suggestion (typos in scenarios are common)
 int global_index(lua_State* L) {
   if (lua_type(L, 2) != LUA_TSTRING) return 0;
-  char msg[200];
-  {
+  char msg[320];
+  {  // no C++ object may be alive when luaL_error jumps
     const std::string key = lua_tostring(L, 2);
-    std::vector<std::string> names;
-    lua_pushnil(L);
-    while (lua_next(L, 1) != 0) {
-      lua_pop(L, 1);
-      if (lua_type(L, -1) == LUA_TSTRING) names.emplace_back(lua_tostring(L, -1));
+    if (const char* now = renamed_handler(key)) {  // a renamed handler: the error names the new one
+      const EventKindInfo* k = find_event_handler(now);
+      std::snprintf(msg, sizeof msg, "'%s' was renamed '%s' (%s): write %s(function(events) ... end)",
+                    key.c_str(), now, k ? k->meaning : "", now);
+    } else {
+      std::vector<std::string> names;
+      lua_pushnil(L);
+      while (lua_next(L, 1) != 0) {
+        lua_pop(L, 1);
+        if (lua_type(L, -1) == LUA_TSTRING) names.emplace_back(lua_tostring(L, -1));
+      }
+      const std::string s = suggest(key, names);
+      if (s.empty())
+        std::snprintf(msg, sizeof msg, "unknown name '%s'", key.c_str());
+      else
+        std::snprintf(msg, sizeof msg, "unknown name '%s'; did you mean '%s'?", key.c_str(), s.c_str());
     }
-    const std::string s = suggest(key, names);
-    if (s.empty())
-      std::snprintf(msg, sizeof msg, "unknown name '%s'", key.c_str());
-    else
-      std::snprintf(msg, sizeof msg, "unknown name '%s'; did you mean '%s'?", key.c_str(), s.c_str());
   }
   return luaL_error(L, "%s", msg);
 }
@@ -161,7 +159,7 @@ void bind_declarations(lua_State* L) {
     lua_setfield(L, -2, fn.c_str());
   }
   for (const std::string& fn : handler_functions()) {
-    lua_pushstring(L, fn.c_str() + 3);  // without "on_"
+    lua_pushstring(L, fn.c_str());
     lua_pushcclosure(L, decl_handler, 1);
     lua_setfield(L, -2, fn.c_str());
   }

@@ -101,10 +101,10 @@ void read_procedure(lua_State* L, const std::vector<Decl>& decls, const SceneCon
   // handlers
   for (const Decl& d : decls) {
     if (d.kind != "handler") continue;
-    for (int k = 0; k < static_cast<int>(HandlerKind::kCount); ++k) {
-      if (d.name != handler_name(static_cast<HandlerKind>(k))) continue;
+    // the handler's kind, resolved once here: the procedure calls the references by kind id
+    if (const EventKindInfo* k = find_event_handler(d.name)) {
       lua_rawgeti(L, LUA_REGISTRYINDEX, d.body);
-      s.procedure.handlers[k].push_back(LuaRef{luaL_ref(L, LUA_REGISTRYINDEX)});
+      s.procedure.handlers[static_cast<std::size_t>(k->kind)].push_back(LuaRef{luaL_ref(L, LUA_REGISTRYINDEX)});
     }
   }
 
@@ -145,6 +145,8 @@ void read_procedure(lua_State* L, const std::vector<Decl>& decls, const SceneCon
                 [&](const DeclReader& c, int) {
                   CriticalDef cd;
                   cd.event = c.string("event");
+                  if (const char* now = renamed_record(cd.event))
+                    c.problem(c.what() + ": event type '" + cd.event + "' was renamed '" + now + "'");
                   cd.description = c.string("description", cd.event);
                   sc.critical.push_back(std::move(cd));
                 });
@@ -159,6 +161,8 @@ void read_procedure(lua_State* L, const std::vector<Decl>& decls, const SceneCon
                   [&](const DeclReader& pr, int) {
                     PenaltyDef pd;
                     pd.event = pr.string("event");
+                    if (const char* now = renamed_record(pd.event))
+                      pr.problem(pr.what() + ": event type '" + pd.event + "' was renamed '" + now + "'");
                     pd.metric = pr.string("metric");
                     if (pd.event.empty() == pd.metric.empty())
                       pr.problem(pr.what() + ": give exactly one of event, metric");

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 
+#include "trocar/lua/event_kinds.h"
+
 namespace trocar::lua {
 
 namespace {
@@ -204,9 +206,10 @@ std::vector<std::string> declaration_functions() {
 }
 
 std::vector<std::string> handler_functions() {
-  return {"on_contact",       "on_contact_end", "on_grasp",      "on_release",
-          "on_grasp_missed",  "on_strain",      "on_force",      "on_step_start",
-          "on_step_complete", "on_step_failed", "on_tick",       "on_finish"};
+  std::vector<std::string> out;  // from the table of event kinds, in its order
+  for (const EventKindInfo& k : kEventKinds)
+    if (k.handler) out.emplace_back(k.handler);
+  return out;
 }
 
 std::vector<std::string> sim_functions() {

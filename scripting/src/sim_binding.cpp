@@ -7,9 +7,12 @@
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "scenario_internal.h"
+#include "trocar/json_writer.h"
+#include "trocar/lua/event_kinds.h"
 #include "trocar/lua/procedure.h"
 #include "trocar/lua/schema.h"
 
@@ -225,6 +228,8 @@ int sim_distance(lua_State* L) {
 int sim_count(lua_State* L) {
   RUNNER("count");
   const char* type = luaL_checkstring(L, 1);
+  if (const char* now = renamed_record(type))
+    return luaL_error(L, "sim.count: event type '%s' was renamed '%s'", type, now);
   if (!lua_isnoneornil(L, 2)) {
     const EventCounts c = w.event_counts(instrument_arg(L, 2, w));
     const struct { const char* n; std::uint64_t v; } per[] = {
@@ -241,14 +246,6 @@ int sim_count(lua_State* L) {
   }
   lua_pushinteger(L, static_cast<lua_Integer>(runner->event_count(type)));
   return 1;
-}
-
-// appends JSON-escaped text (quotes and backslashes escaped, control characters dropped)
-void append_escaped(std::string& json, const char* s, std::size_t len) {
-  for (std::size_t i = 0; i < len; ++i) {
-    if (s[i] == '"' || s[i] == '\\') json += '\\';
-    if (static_cast<unsigned char>(s[i]) >= 0x20) json += s[i];
-  }
 }
 
 int sim_emit(lua_State* L) {
@@ -270,38 +267,28 @@ int sim_emit(lua_State* L) {
   }
   // pass 2: build the JSON text; raw reads only, so no Lua error can interrupt the std::string
   {
-    std::string json = "{";
+    std::string text;
+    json::ObjectWriter payload(text);
     if (has_payload) {
-      bool first = true;
       lua_pushnil(L);
       while (lua_next(L, 2) != 0) {
-        if (!first) json += ",";
-        first = false;
         std::size_t kl = 0;
         const char* k = lua_tolstring(L, -2, &kl);  // a string key: no conversion
-        json += "\"";
-        append_escaped(json, k, kl);
-        json += "\":";
+        const std::string_view key(k, kl);
         const int vt = lua_type(L, -1);
         if (vt == LUA_TNUMBER) {
-          char num[64];
-          const double v = lua_tonumber(L, -1);
-          std::snprintf(num, sizeof num, std::isfinite(v) ? "%.17g" : "null", v);
-          json += num;
+          payload.number(key, lua_tonumber(L, -1));
         } else if (vt == LUA_TBOOLEAN) {
-          json += lua_toboolean(L, -1) ? "true" : "false";
+          payload.boolean(key, lua_toboolean(L, -1) != 0);
         } else {
           std::size_t len = 0;
           const char* sv = lua_tolstring(L, -1, &len);
-          json += "\"";
-          append_escaped(json, sv, len);
-          json += "\"";
+          payload.string(key, std::string_view(sv, len));
         }
         lua_pop(L, 1);
       }
     }
-    json += "}";
-    runner->emit(type, json);
+    runner->emit(type, payload.close());
   }
   return 0;
 }

@@ -8,6 +8,8 @@
 #include <fstream>
 #include <sstream>
 #include <thread>
+#include <tuple>
+#include <utility>
 
 #include "trocar/haptics/device_factory.h"
 #include "trocar/haptics/scripted_device.h"
@@ -54,8 +56,16 @@ struct DeviceChoice {
   double duration = -1.0;  // s, scripted trajectories only
 };
 
-Result<DeviceChoice> open_device(const Scenario& s, const std::string& spec_in,
-                                 const std::function<void(const std::string&)>& print) {
+using Say = std::function<void(MessageKind, const std::string&)>;
+
+// median and 99th percentile of `v` (sorted in place); zeros when empty
+std::pair<double, double> median_p99(std::vector<double>& v) {
+  if (v.empty()) return {0.0, 0.0};
+  std::sort(v.begin(), v.end());
+  return {v[v.size() / 2], v[std::min(v.size() - 1, v.size() * 99 / 100)]};
+}
+
+Result<DeviceChoice> open_device(const Scenario& s, const std::string& spec_in, const Say& say) {
   DeviceChoice out;
   std::string spec = spec_in;
   if (spec.empty()) {
@@ -63,7 +73,7 @@ Result<DeviceChoice> open_device(const Scenario& s, const std::string& spec_in,
       spec = "null";
     } else {
       spec = "scripted:" + s.trajectories.front().name;
-      print("no --device given: using " + spec);
+      say(MessageKind::kInfo, "no --device given: using " + spec);
     }
   }
   out.name = spec;
@@ -174,7 +184,10 @@ metrics::MetricSettings to_settings(const Scenario& s) {
 }  // namespace
 
 Result<SessionResult> run_session(Scenario& scenario, const SessionOptions& options) {
-  auto print = options.print ? options.print : [](const std::string& l) { std::printf("%s\n", l.c_str()); };
+  // every line goes out with its kind: to options.message, else as text to options.print or stdout
+  const Say say = options.message ? options.message
+                  : options.print ? Say([p = options.print](MessageKind, const std::string& l) { p(l); })
+                                  : Say([](MessageKind, const std::string& l) { std::printf("%s\n", l.c_str()); });
   SessionResult res;
 
   // world, effects, device
@@ -191,7 +204,7 @@ Result<SessionResult> run_session(Scenario& scenario, const SessionOptions& opti
     dev.name = dev.device->name();
     dev.instrument = scenario.world.instruments.empty() ? "" : scenario.world.instruments.front().name;
   } else {
-    auto dev_r = open_device(scenario, options.device, print);
+    auto dev_r = open_device(scenario, options.device, say);
     if (!dev_r.ok()) return dev_r.error();
     dev = std::move(dev_r.value());
   }
@@ -225,19 +238,20 @@ Result<SessionResult> run_session(Scenario& scenario, const SessionOptions& opti
     res.session_id = recorder->session_id();
   }
 
-  ProcedureRunner runner(scenario, world, print);
-  print("scenario '" + scenario.info.name + "' (" + scenario.info.title + "), trainee '" + options.trainee +
+  ProcedureRunner runner(scenario, world, say);
+  say(MessageKind::kBanner, "scenario '" + scenario.info.name + "' (" + scenario.info.title + "), trainee '" + options.trainee +
         "', device " + dev.name + " on '" + dev.instrument + "'");
   std::string abort_reason;
   if (auto r = runner.start(); !r.ok()) abort_reason = r.error().message();
 
   const double dt = scenario.info.dt;
-  std::vector<double> step_times;
+  std::vector<double> step_times, lua_times;  // s of wall time per physics step: world.step, after_step
   step_times.reserve(static_cast<std::size_t>(std::min(scenario.info.duration, 600.0) / dt) + 16);
+  lua_times.reserve(step_times.capacity());
   // realtime: the 1 kHz haptic thread on the device; started before wall0 so both clocks line up
   SessionHaptics hap(dev.device->limits(), dt, scenario.info.duration);
   if (options.realtime && abort_reason.empty()) {
-    if (auto r = hap.start(*dev.device, print); !r.ok()) abort_reason = "the haptic loop did not start: " + r.error().message();
+    if (auto r = hap.start(*dev.device, [&say](const std::string& l) { say(MessageKind::kWarning, l); }); !r.ok()) abort_reason = "the haptic loop did not start: " + r.error().message();
   }
   const auto wall0 = std::chrono::steady_clock::now();
   if (hap.threaded()) hap.mark_sim_start();
@@ -248,6 +262,7 @@ Result<SessionResult> run_session(Scenario& scenario, const SessionOptions& opti
   std::string end_reason;
   haptics::DeviceInput in;
   Vec3 last_tip = world.instrument_tip(tool);
+  std::vector<RunEvent> step_events;  // this step's records, reused (keeps its capacity)
 
   while (abort_reason.empty() && !runner.finished()) {
     const double t = world.time();
@@ -289,8 +304,11 @@ Result<SessionResult> run_session(Scenario& scenario, const SessionOptions& opti
       break;
     }
 
-    if (auto r = runner.after_step(); !r.ok()) {
-      abort_reason = "script error: " + r.error().message();
+    const auto p0 = std::chrono::steady_clock::now();
+    auto procedure = runner.after_step();
+    lua_times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - p0).count());
+    if (!procedure.ok()) {
+      abort_reason = "script error: " + procedure.error().message();
       break;
     }
 
@@ -327,7 +345,8 @@ Result<SessionResult> run_session(Scenario& scenario, const SessionOptions& opti
         if (recorder->push_sample(smp) || recorder->stats().samples_dropped == before) break;
         std::this_thread::sleep_for(std::chrono::milliseconds(1));
       }
-      for (const RunEvent& e : runner.take_events())
+      runner.take_events(step_events);
+      for (const RunEvent& e : step_events)
         recorder->push_event(metrics::make_event(e.t, e.type.c_str(), e.payload_json.c_str()));
     }
     last_tip = tip;
@@ -340,13 +359,13 @@ Result<SessionResult> run_session(Scenario& scenario, const SessionOptions& opti
       next_progress += options.progress_interval;
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
       const std::string step = runner.current_step_name();
-      print("  ... t = " + fmtd("%6.1f s", world.time()) + "  step '" + (step.empty() ? "-" : step) +
+      say(MessageKind::kProgress, "  ... t = " + fmtd("%6.1f s", world.time()) + "  step '" + (step.empty() ? "-" : step) +
             "'  force " + fmtd("%.2f N", norm(f)) + "  grasped " + std::to_string(world.grasped_count(tool)) +
             "  (" + fmtd("%.1fx real time", wall > 0 ? world.time() / wall : 0.0) + ")");
     }
   }
   if (!abort_reason.empty()) {
-    print("session aborted: " + abort_reason);
+    say(MessageKind::kError, "session aborted: " + abort_reason);
     (void)runner.finish("session aborted");
   } else if (!runner.finished()) {
     if (auto r = runner.finish(end_reason); !r.ok()) abort_reason = "script error: " + r.error().message();
@@ -356,11 +375,8 @@ Result<SessionResult> run_session(Scenario& scenario, const SessionOptions& opti
   res.sim_time = world.time();
   res.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   res.physics_steps = step_times.size();
-  if (!step_times.empty()) {
-    std::sort(step_times.begin(), step_times.end());
-    res.step_time_median = step_times[step_times.size() / 2];
-    res.step_time_p99 = step_times[std::min(step_times.size() - 1, step_times.size() * 99 / 100)];
-  }
+  std::tie(res.step_time_median, res.step_time_p99) = median_p99(step_times);
+  std::tie(res.lua_time_median, res.lua_time_p99) = median_p99(lua_times);
   res.steps = runner.outcomes();
   res.reasons = runner.failure_reasons();
   if (!abort_reason.empty() &&
@@ -399,13 +415,13 @@ Result<SessionResult> run_session(Scenario& scenario, const SessionOptions& opti
       return make_error(res.db_path, "cannot finish the session record: " + r.error().message());
     recorder.reset();
     if (stats.samples_dropped > 0)
-      print("warning: " + std::to_string(stats.samples_dropped) + " samples were dropped by the recorder");
+      say(MessageKind::kWarning, "warning: " + std::to_string(stats.samples_dropped) + " samples were dropped by the recorder");
     {  // haptic period statistics and physics step times, as the session's perf_counters
       auto st = metrics::Store::open(res.db_path);
-      auto c = st.ok() ? store_session_counters(st.value(), res.session_id, res.sim_time, res.haptics,
-                                                res.step_time_median, res.step_time_p99, res.physics_steps)
+      auto c = st.ok() ? store_session_counters(st.value(), res.session_id, res.sim_time, res)
                        : Result<void>(st.error());
-      if (!c.ok()) print("warning: the haptic and step-time counters were not stored: " + c.error().message());
+      if (!c.ok())
+        say(MessageKind::kWarning, "warning: the haptic and step-time counters were not stored: " + c.error().message());
     }
 
     if (scenario.scoring.declared && res.outcome != "aborted") {

@@ -1,6 +1,8 @@
 // SessionHaptics: see session_haptics.h.
 #include "session_haptics.h"
 
+#include "trocar/session/session.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -151,8 +153,8 @@ HapticStats SessionHaptics::finish() {
 }
 
 Result<void> store_session_counters(metrics::Store& store, std::int64_t session, double t,
-                                    const HapticStats& h, double step_median, double step_p99,
-                                    std::uint64_t physics_steps) {
+                                    const SessionResult& res) {
+  const HapticStats& h = res.haptics;
   const std::pair<const char*, double> values[] = {
       {"haptic_threaded", h.threaded ? 1.0 : 0.0},
       {"haptic_realtime_priority", h.realtime_priority ? 1.0 : 0.0},
@@ -165,9 +167,11 @@ Result<void> store_session_counters(metrics::Store& store, std::int64_t session,
       {"haptic_max_force_sent_n", h.max_force_sent},
       {"haptic_device_max_force_n", h.device_max_force},
       {"haptic_clamped_ticks", static_cast<double>(h.clamped)},
-      {"physics_step_median_s", step_median},
-      {"physics_step_p99_s", step_p99},
-      {"physics_steps", static_cast<double>(physics_steps)},
+      {"physics_step_median_s", res.step_time_median},
+      {"physics_step_p99_s", res.step_time_p99},
+      {"physics_steps", static_cast<double>(res.physics_steps)},
+      {"lua_step_median_s", res.lua_time_median},
+      {"lua_step_p99_s", res.lua_time_p99},
   };
   if (auto r = store.begin_transaction(); !r.ok()) return r;
   for (const auto& [name, value] : values)

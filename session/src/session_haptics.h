@@ -94,10 +94,12 @@ class SessionHaptics {
 /// Percentile by nearest rank (q in [0,1]) of `v`, which is sorted in place; 0 when empty.
 double percentile_sorted(std::vector<double>& v, double q);
 
-/// Stores the haptic statistics and the physics step times as perf_counters of the session at
-/// session time `t` (names in docs/performance.md, "Drill (flap retraction)").
+struct SessionResult;
+
+/// Stores the result's haptic statistics, physics step times and procedure (Lua) times per step as
+/// perf_counters of the session at session time `t` (names in docs/performance.md, "Drill (flap
+/// retraction)").
 Result<void> store_session_counters(metrics::Store& store, std::int64_t session, double t,
-                                    const HapticStats& h, double step_median, double step_p99,
-                                    std::uint64_t physics_steps);
+                                    const SessionResult& r);
 
 }  // namespace trocar::session

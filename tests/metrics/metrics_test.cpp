@@ -164,7 +164,7 @@ TEST_CASE("compute_metrics lists per-instrument and session-wide values", "[metr
   for (auto& x : b) x.force[0] = 3.0f;
   d.samples = a;
   d.samples.insert(d.samples.end(), b.begin(), b.end());
-  d.events = {{1.0, "tissue_damage", "{}"}, {2.0, "grasp", "{}"}, {3.0, "tissue_damage", "{}"}};
+  d.events = {{1.0, "tear", "{}"}, {2.0, "grasp", "{}"}, {3.0, "tear", "{}"}};
   d.steps = {{"expose", 0.5, 2.5, true, 0}};
   MetricSettings m;
   m.ports = {{0, Vec3{0, 0, 0.1}}};

@@ -43,7 +43,7 @@ TEST_CASE("the recorder stores every pushed sample and event", "[recorder]") {
         s.pos[2] = static_cast<float>(i);
         CHECK(r.push_sample(s));
       }
-    CHECK(r.push_event(make_event(1.5, "tissue_damage", R"({"strain":0.42})")));
+    CHECK(r.push_event(make_event(1.5, "tear", R"({"strain":0.42})")));
     CHECK(r.push_event(make_event(2.0, "a_type_name_much_longer_than_thirty_one_chars")));
     r.add_step_result({"expose", 0.1, 2.9, true, 1});
     r.add_scenario_metric("staples", 12, "count");

@@ -23,7 +23,7 @@ inline ScoringRules fixture_rules() {
   r.pass_score = 60;
   r.critical = {{"staple_in_danger_zone", "staple in the triangle of doom"}};
   r.fls_cutoff_s = 30;
-  r.fls_penalties = {{"tissue_damage", "", 2.0}};
+  r.fls_penalties = {{"tear", "", 2.0}};
   return r;
 }
 
@@ -92,8 +92,8 @@ inline FixtureSession record_fixture_session(const std::string& db, const std::s
       f.events.push_back({t, "grasp", R"({"instrument":0,"tissue":"peritoneum"})"});
     }
     if (sloppiness > 2 && i == n / 2) {
-      r.push_event(make_event(t, "tissue_damage", R"({"tissue":"peritoneum","strain":0.61})"));
-      f.events.push_back({t, "tissue_damage", R"({"tissue":"peritoneum","strain":0.61})"});
+      r.push_event(make_event(t, "tear", R"({"tissue":"peritoneum","strain":0.61})"));
+      f.events.push_back({t, "tear", R"({"tissue":"peritoneum","strain":0.61})"});
     }
     if (critical && i == 2 * n / 3) {
       r.push_event(make_event(t, "staple_in_danger_zone", R"({"zone":"triangle_of_doom"})"));

@@ -102,7 +102,7 @@ Run run(std::vector<haptics::Keyframe> keys, double shift, bool float32, double 
       out.max_strain = w.max_strain(sheet);
       out.max_strain_t = w.time();
     }
-    for (const StrainOverLimitEvent& e : w.events().strain_over_limit)
+    for (const TearEvent& e : w.events().tear)
       if (e.tissue == sheet) {
         if (out.tears++ == 0) out.first_tear_t = e.time;
       }

@@ -317,6 +317,61 @@ TEST_CASE("a session that ends before --at shows the score card", "[viewer]") {
   CHECK(ren.hud_text().find("SCORE") != std::string::npos);
 }
 
+TEST_CASE("the HUD picks its messages by kind, never by their text", "[viewer][hud]") {
+  auto s = load_flap();
+  SessionHud hud(*s);
+  // texts that once decided what a line was (a progress prefix, a banner, "' started") no longer do
+  hud.add_message(MessageKind::kBanner, "scenario 'flap_retraction' (Peritoneal flap retraction)");
+  hud.add_message(MessageKind::kProgress, "  ... t =    2.0 s  step 'reach'");
+  hud.add_message(MessageKind::kInfo, "no --device given: using scripted:expert");
+  hud.add_message(MessageKind::kStepStarted, "[   0.00 s] step 1/5 'reach' started: Bring the grasper");
+  hud.add_message(MessageKind::kHint, "  ... a hint that reads like a progress line");
+  hud.add_message(MessageKind::kStepFinished, "scenario 'reach' started and completed");
+  hud.add_message(MessageKind::kStepSkipped, "[   3.00 s] step 2 'grasp' skipped (optional): time limit");
+  hud.add_message(MessageKind::kStepFailed, "[   7.28 s] step 4 'hold' FAILED (critical): torn");
+  hud.add_message(MessageKind::kWarning, "warning: 3 samples were dropped by the recorder");
+  hud.add_message(MessageKind::kError, "session aborted: device failed");
+  hud.add_message(MessageKind::kProcedureEnded, "[   7.28 s] procedure ended: stopped after a critical error");
+  hud.add_message(MessageKind::kHint, "");  // empty lines never show
+  const std::vector<std::string> want = {
+      "  ... a hint that reads like a progress line",
+      "scenario 'reach' started and completed",
+      "[   3.00 s] step 2 'grasp' skipped (optional): time limit",
+      "[   7.28 s] step 4 'hold' FAILED (critical): torn",
+      "warning: 3 samples were dropped by the recorder",
+      "session aborted: device failed",
+      "[   7.28 s] procedure ended: stopped after a critical error"};
+  CHECK(hud.messages() == want);
+  CHECK_FALSE(SessionHud::shown_on_hud(MessageKind::kStepStarted));
+  CHECK(SessionHud::shown_on_hud(MessageKind::kHint));
+
+  // a whole session through the hook: the novice's hint, step results and the end, nothing else
+  SessionHud live(*s);
+  SessionOptions so;
+  so.device = "scripted:novice";
+  so.db_path = "none";
+  so.progress_interval = 2.0;
+  std::vector<std::string> all;
+  so.message = [&](MessageKind k, const std::string& t) {
+    all.push_back(t);
+    live.add_message(k, t);
+  };
+  auto r = run_session(*s, so);
+  REQUIRE(r.ok());
+  const std::vector<std::string>& m = live.messages();
+  REQUIRE(m.size() == 6);  // hint, 3 completed, the critical failure, the procedure's end
+  CHECK(m[0].find("hint: The jaws closed on nothing") != std::string::npos);
+  CHECK(m[1].find("step 1 'reach' completed") != std::string::npos);
+  CHECK(m[4].find("FAILED (critical)") != std::string::npos);
+  CHECK(m[5].find("procedure ended") != std::string::npos);
+  for (const std::string& line : m) {
+    CHECK(line.find("  ... t = ") != 0);
+    CHECK(line.find("' started") == std::string::npos);
+    CHECK(line.find("scenario '") != 0);
+  }
+  CHECK(all.size() > m.size());
+}
+
 TEST_CASE("golden image of the drill at rest", "[viewer]") {
   auto s = load_flap();
   const ViewFrame f = frame_of(*s, 0.0);
@@ -367,7 +422,7 @@ TEST_CASE("the window opens and shows a scripted session and closing it ends the
   so.device = "scripted:expert";
   so.db_path = db.string();
   so.progress_interval = 0;
-  so.print = [&](const std::string& l) { hud.add_message(l); };
+  so.message = [&](session::MessageKind k, const std::string& l) { hud.add_message(k, l); };
   bool close_sent = false;
   so.on_step = [&](const World& world, const lua::ProcedureRunner& runner) {
     if (window.closed()) return false;
@@ -415,7 +470,7 @@ TEST_CASE("keys pressed in the window move the instrument and Esc closes the win
   so.make_device = [&keys]() { return forwarding_device(keys); };
   so.db_path = "none";
   so.progress_interval = 0;
-  so.print = [&](const std::string& l) { hud.add_message(l); };
+  so.message = [&](session::MessageKind k, const std::string& l) { hud.add_message(k, l); };
   int phase = 0;  // 0: wait for the window, 1: keys sent, 2: moved, Esc sent
   Vec3 cam_up, tip_before, tip_after;
   bool jaw_after = false;

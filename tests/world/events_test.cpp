@@ -47,7 +47,7 @@ TEST_CASE("events: strain over the limit and force over the threshold fire once 
     const double z = i < 200 ? 0.003 + 1e-4 * (i + 1) : (i < 400 ? 0.023 : 0.023 - 1e-4 * (i - 399));
     world.set_instrument_input(tool, world.input_for_tip(tool, Vec3{0.0, 0.0, std::max(z, 0.003)}, 0.0, true));
     REQUIRE(world.step(1e-3).flags == kStepOk);
-    for (const StrainOverLimitEvent& e : world.events().strain_over_limit) {
+    for (const TearEvent& e : world.events().tear) {
       CHECK(e.tissue == sheet);
       CHECK(e.strain > 0.05);
       CHECK(over.count(e.spring) == 0);  // one event per crossing
@@ -70,7 +70,7 @@ TEST_CASE("events: strain over the limit and force over the threshold fire once 
       CHECK(world.max_strain(centre) <= world.max_strain(sheet));
     }
   }
-  CHECK(world.event_counts().strain_over_limit > 0);
+  CHECK(world.event_counts().tear > 0);
   CHECK(max_force > 0.1);
   CHECK(force_events >= 1);
   CHECK(world.event_counts(tool).force_over_threshold == force_events);

@@ -40,12 +40,12 @@ TEST_CASE("world: the guard rescues a tissue stepped above its explicit limit") 
     std::uint64_t guard_events = 0;
     for (int i = 0; i < 300; ++i) {
       world.step(1e-3);
-      guard_events += world.events().guard.size();
+      guard_events += world.events().tissue_guard.size();
     }
     INFO((guarded ? "guarded" : "unguarded"));
     if (guarded) {
       CHECK(guard_events > 0);
-      CHECK(world.event_counts().guard == guard_events);
+      CHECK(world.event_counts().tissue_guard == guard_events);
       CHECK(worst_drift(world, id) < 0.01);  // sags under gravity, stays physical
     } else {
       CHECK(guard_events == 0);

@@ -45,6 +45,7 @@
 #include <string_view>
 #include <vector>
 
+#include "trocar/event_kinds.h"
 #include "trocar/render_snapshot.h"
 #include "trocar/result.h"
 #include "trocar/step.h"
@@ -262,28 +263,27 @@ struct ContactEndEvent { InstrumentId instrument; TissueId tissue; double time =
 struct GraspEvent { InstrumentId instrument; TissueId tissue; std::int32_t node_count = 0; double time = 0; };
 struct ReleaseEvent { InstrumentId instrument; TissueId tissue; std::int32_t node_count = 0; double time = 0; };
 struct GraspMissedEvent { InstrumentId instrument; Vec3 tip; double time = 0; };
-/// A spring's strain rose above its tissue's tear_strain (fires again only after it fell below).
-struct StrainOverLimitEvent { TissueId tissue; std::int32_t spring = 0; double strain = 0; double time = 0; };
+/// A tear: a spring's strain stayed above its tissue's tear_strain for tear_duration (fires again
+/// only after it fell below).
+struct TearEvent { TissueId tissue; std::int32_t spring = 0; double strain = 0; double time = 0; };
 /// |instrument force| rose above the instrument's force_threshold (fires again after it fell below).
 struct ForceOverThresholdEvent { InstrumentId instrument; double force = 0; double threshold = 0; double time = 0; };
 /// The tissue's step guard intervened: retried, rejected the step, or froze the tissue.
 struct TissueGuardEvent { TissueId tissue; GuardAction action = GuardAction::kNone; std::uint32_t cause = 0; double time = 0; };
 
+/// One span per kind, members named and ordered as in TROCAR_WORLD_EVENT_KINDS (event_kinds.h):
+/// contact_begin, contact_end, grasp, release, grasp_missed, tear, force_over_threshold, tissue_guard.
 struct StepEvents {
-  std::span<const ContactBeginEvent> contact_begin;
-  std::span<const ContactEndEvent> contact_end;
-  std::span<const GraspEvent> grasp;
-  std::span<const ReleaseEvent> release;
-  std::span<const GraspMissedEvent> grasp_missed;
-  std::span<const StrainOverLimitEvent> strain_over_limit;
-  std::span<const ForceOverThresholdEvent> force_over_threshold;
-  std::span<const TissueGuardEvent> guard;
+#define TROCAR_STEP_EVENTS_MEMBER(name, type) std::span<const type> name;
+  TROCAR_WORLD_EVENT_KINDS(TROCAR_STEP_EVENTS_MEMBER)
+#undef TROCAR_STEP_EVENTS_MEMBER
 };
 
-/// Cumulative event totals since create_world().
+/// Cumulative event totals since create_world(), one per kind (members as in StepEvents).
 struct EventCounts {
-  std::uint64_t contact_begin = 0, contact_end = 0, grasp = 0, release = 0, grasp_missed = 0,
-                strain_over_limit = 0, force_over_threshold = 0, guard = 0;
+#define TROCAR_EVENT_COUNTS_MEMBER(name, type) std::uint64_t name = 0;
+  TROCAR_WORLD_EVENT_KINDS(TROCAR_EVENT_COUNTS_MEMBER)
+#undef TROCAR_EVENT_COUNTS_MEMBER
 };
 
 struct WorldStepReport {
@@ -337,7 +337,7 @@ class World {
   /// This step's events (valid until the next step()).
   StepEvents events() const;
   EventCounts event_counts() const;
-  /// Totals for one instrument (strain_over_limit stays 0: strain belongs to tissues).
+  /// Totals for one instrument (tear and tissue_guard stay 0: they belong to tissues).
   EventCounts event_counts(InstrumentId id) const;
   double time() const;                // s
   std::uint64_t step_count() const;

@@ -31,7 +31,7 @@ Result<FrameAtResult> frame_at(lua::Scenario& scenario, const std::string& devic
   so.device = device;
   so.db_path = db.string();
   so.progress_interval = 0.0;
-  so.print = [&hud](const std::string& line) { hud.add_message(line); };
+  so.message = [&hud](MessageKind kind, const std::string& text) { hud.add_message(kind, text); };
   const double half_dt = 0.5 * scenario.info.dt;
   bool reached = false;
   so.on_step = [&](const World& world, const lua::ProcedureRunner& runner) {

@@ -38,11 +38,13 @@ Result<SessionResult> run_session_with_view(lua::Scenario& scenario, SessionOpti
   window.start();
 
   options.realtime = true;  // a trainee watches: wall-clock pace
+  auto user_message = options.message;
   auto user_print = options.print;
-  options.print = [&hud, user_print](const std::string& line) {
-    hud.add_message(line);
-    if (user_print) user_print(line);
-    else std::printf("%s\n", line.c_str());
+  options.message = [&hud, user_message, user_print](MessageKind kind, const std::string& text) {
+    hud.add_message(kind, text);
+    if (user_message) user_message(kind, text);
+    else if (user_print) user_print(text);
+    else std::printf("%s\n", text.c_str());
   };
   int since_publish = 1 << 20;
   options.on_step = [&](const World& world, const lua::ProcedureRunner& runner) {

@@ -47,7 +47,7 @@ struct MetricSettings {
   double nonzero_force = 0.01;       // N, force magnitudes at or below this count as zero
   double smoothness_bin = 0.01;      // s, positions are box-averaged into bins this long before jerk
   double reference_path_length = 0;  // m, expert path per instrument for economy; 0 = straight line
-  std::string damage_event_type = "tissue_damage";
+  std::string damage_event_type = "tear";  // the engine's tear events (trocar/lua/event_kinds.h)
   std::vector<Port> ports;
   std::optional<CameraFrustum> camera;
 };

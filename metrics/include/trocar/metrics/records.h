@@ -34,7 +34,7 @@ constexpr int kMaxInstruments = 8;
 /// that pushing never allocates. Longer strings are truncated (and flagged `truncated`).
 struct EventRecord {
   double t = 0.0;           // s, session time
-  char type[32] = {};       // e.g. "tissue_damage", "grasp", "step_begin"; NUL-terminated
+  char type[32] = {};       // e.g. "tear", "grasp", "step_start"; NUL-terminated
   char payload[216] = {};   // JSON object text, NUL-terminated; empty means {}
   std::uint8_t truncated = 0;
   std::uint8_t pad[7] = {};

@@ -10,9 +10,11 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <span>
 #include <string>
 #include <vector>
 
+#include "trocar/lua/event_kinds.h"
 #include "trocar/lua/scenario.h"
 #include "trocar/result.h"
 #include "trocar/world.h"
@@ -26,6 +28,23 @@ struct RunEvent {
   std::string payload_json = "{}";
 };
 
+/// What a line for the trainee is, so hosts (the viewer's HUD) need not read the text.
+enum class MessageKind {
+  kBanner,          // the session's first line: scenario, trainee, device
+  kInfo,            // a note on the set-up (e.g. the device chosen by default)
+  kProgress,        // the periodic "  ... t = ..." line
+  kStepStarted,     // "step 2/5 'grasp' started: <instruction>"
+  kStepFinished,    // a step completed
+  kStepSkipped,     // an optional step timed out
+  kStepFailed,      // a step failed (critical or not)
+  kProcedureEnded,  // the procedure finished or ended early
+  kHint,            // a hint for the trainee (step hints, sim.hint, hold interrupted)
+  kWarning,         // something the user should know (dropped samples, haptic loop notes)
+  kError,           // the session was aborted
+};
+/// "banner", "info", "progress", "step_started", ...
+const char* message_kind_name(MessageKind kind);
+
 struct StepOutcome {
   std::string name;
   double t_start = 0.0, t_end = 0.0;  // s
@@ -37,7 +56,7 @@ struct StepOutcome {
 
 class ProcedureRunner {
  public:
-  using Printer = std::function<void(const std::string& line)>;
+  using Printer = std::function<void(MessageKind kind, const std::string& line)>;
   /// `scenario` and `world` must outlive the runner. Lines for the trainee go to `print`.
   ProcedureRunner(Scenario& scenario, World& world, Printer print);
   ~ProcedureRunner();
@@ -46,9 +65,11 @@ class ProcedureRunner {
 
   /// Starts the first step.
   Result<void> start();
-  /// Dispatches this step's events and advances the procedure. Errors are script errors; after one
-  /// the runner is finished.
+  /// Dispatches this step's events (world.events()) and advances the procedure. Errors are script
+  /// errors; after one the runner is finished.
   Result<void> after_step();
+  /// after_step() with the given world events instead of world.events() (tests, hosts that filter).
+  Result<void> after_step(const StepEvents& events);
   /// Ends the procedure early (time out, device ended): open steps are recorded as not completed
   /// with `reason`; runs on_finish handlers.
   Result<void> finish(const std::string& reason);
@@ -66,6 +87,8 @@ class ProcedureRunner {
 
   /// Events produced since the last call (world events, step events, emits), in time order.
   std::vector<RunEvent> take_events();
+  /// take_events() into `out` (cleared first); the two buffers swap, so both keep their capacity.
+  void take_events(std::vector<RunEvent>& out);
   /// Count of events of a type so far (world and scenario events).
   std::uint64_t event_count(const std::string& type) const;
   /// Evaluates the scoring rules' `value` functions: (metric name, value) pairs.
@@ -74,7 +97,7 @@ class ProcedureRunner {
   // used by the Lua binding (sim.*)
   World& world() { return world_; }
   Scenario& scenario() { return scenario_; }
-  void emit(const std::string& type, const std::string& payload_json);
+  void emit(const std::string& type, const std::string& payload_json);  // sim.emit's own types
   void show_hint(const std::string& text);
   void request_failure(const std::string& message, bool critical);
 
@@ -83,11 +106,18 @@ class ProcedureRunner {
   Result<void> end_step(bool completed, bool skipped, const std::string& failure, bool critical);
   Result<void> call_ref(const LuaRef& ref, int nargs, int nresults, const char* what);
   Result<bool> condition(const LuaRef& ref, const char* what);
-  Result<void> dispatch(HandlerKind kind, int count, void* views);
-  Result<void> dispatch_world_events();
+  /// One call of each of the kind's handlers with the array of events (views of type T).
+  template <class T>
+  Result<void> dispatch(EventKind kind, const T* events, std::size_t count);
+  Result<void> dispatch_world_events(const StepEvents& events);
+  template <class T>
+  Result<void> world_kind(EventKind kind, std::span<const T> events);
   Result<void> handle_pending_failure();
+  Result<void> with_context(Result<void> r, const char* what) const;
   std::string context(const char* what) const;
-  void print(const std::string& line);
+  void print(MessageKind kind, const std::string& line);
+  /// Records an event of a table kind; the payload is the scratch writer's text.
+  void record(EventKind kind, double t, const std::string& payload_json);
 
   Scenario& scenario_;
   World& world_;
@@ -102,7 +132,9 @@ class ProcedureRunner {
   std::vector<StepOutcome> outcomes_;
   std::vector<std::string> reasons_;
   std::vector<RunEvent> events_;
-  std::map<std::string, std::uint64_t> counts_;
+  std::uint64_t kind_counts_[kEventKindCount] = {};   // recorded events per table kind
+  std::map<std::string, std::uint64_t> counts_;       // sim.emit's own types
+  std::string payload_;                               // scratch JSON text, keeps its capacity
   bool pending_failure_ = false, pending_critical_ = false;
   std::string pending_message_;
 };

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "trocar/lua/event_kinds.h"
 #include "trocar/lua/sandbox.h"
 #include "trocar/material.h"
 #include "trocar/result.h"
@@ -75,17 +76,11 @@ struct StepDef {
   SourceLine where;
 };
 
-/// Event kinds the handlers subscribe to (on_<kind>).
-enum class HandlerKind : int {
-  kContact = 0, kContactEnd, kGrasp, kRelease, kGraspMissed, kStrain, kForce,
-  kStepStart, kStepComplete, kStepFailed, kTick, kFinish, kCount
-};
-/// "contact", "contact_end", ... (the function is on_<name>).
-const char* handler_name(HandlerKind kind);
-
 struct ProcedureDef {
   std::vector<StepDef> steps;
-  std::vector<LuaRef> handlers[static_cast<int>(HandlerKind::kCount)];
+  /// Handler functions per event kind (registry references taken at load; empty for kinds without
+  /// a handler), in declaration order.
+  std::vector<LuaRef> handlers[kEventKindCount];
   double check_interval = 0.0;  // s between condition checks; 0 = after every physics step
 };
 

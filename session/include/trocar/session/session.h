@@ -31,6 +31,11 @@ class Device;
 
 namespace trocar::session {
 
+/// What a session message is (banner, progress, step_started, step_finished, step_failed, hint,
+/// warning, info, ...): the procedure's kinds plus the session's own.
+using MessageKind = lua::MessageKind;
+using lua::message_kind_name;
+
 struct SessionOptions {
   std::string device = "";        // "scripted:NAME" (a trajectory of the scenario), "scripted:FILE.csv",
                                   // "null", "plugin:..."; "" = the scenario's first trajectory
@@ -39,6 +44,8 @@ struct SessionOptions {
   bool realtime = false;
   double progress_interval = 2.0; // s of simulated time between progress lines; 0 = none
   std::function<void(const std::string&)> print;  // every line for the user; null = stdout
+  /// Every line for the user with its kind; when set it is called instead of `print`.
+  std::function<void(MessageKind kind, const std::string& text)> message;
   // Host hooks (added for the viewer, issue 10; both null by default = unchanged behaviour):
   /// Called on the session thread after every physics step and the procedure update; returning
   /// false ends the session early ("stopped by the host", e.g. the viewer window was closed).
@@ -71,6 +78,9 @@ struct SessionResult {
   double wall_time = 0.0;              // s
   std::uint64_t physics_steps = 0;
   double step_time_median = 0.0, step_time_p99 = 0.0;  // s of wall time per physics step
+  /// s of wall time in the procedure after each physics step (ProcedureRunner::after_step: the Lua
+  /// handlers and conditions), median and 99th percentile over the steps
+  double lua_time_median = 0.0, lua_time_p99 = 0.0;
   HapticStats haptics;                 // also stored as the session's perf_counters
 };
 

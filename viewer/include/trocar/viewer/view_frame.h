@@ -25,7 +25,7 @@ struct HudInfo {
   double time = 0.0;                   // s, elapsed simulated time
   double force = 0.0;                  // N, |force| on the driven instrument
   double force_threshold = 0.0;        // N, the instrument's threshold (0 = no mark)
-  std::vector<std::string> messages;   // newest last: hints, "excess force", "tissue torn", ...
+  std::vector<std::string> messages;   // newest last: hints, "excess force", "tear", ...
   bool finished = false;               // the session has ended: show the score card
   std::vector<std::string> score_card; // lines of the score card
 };

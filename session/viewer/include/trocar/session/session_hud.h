@@ -23,13 +23,30 @@ class SessionHud {
       instrument_name_ = scenario.world.instruments.front().name;
   }
 
-  /// A line the session printed for the trainee: hints, step starts and failures become HUD
-  /// messages; progress and banner lines are left out.
-  void add_message(const std::string& line) {
-    if (line.empty() || line.rfind("  ...", 0) == 0 || line.rfind("scenario '", 0) == 0 ||
-        line.rfind("no --device", 0) == 0 || line.find("' started") != std::string::npos)
-      return;  // a step start is already the HUD's instruction line
-    push(line);
+  /// A message of the session (SessionOptions::message): hints, step results, the procedure's end,
+  /// warnings and errors become HUD messages; the banner, set-up notes and progress lines are left
+  /// out, and so are step starts (the step's instruction is already the HUD's instruction line).
+  void add_message(MessageKind kind, const std::string& text) {
+    if (text.empty() || !shown_on_hud(kind)) return;
+    push(text);
+  }
+
+  /// Whether add_message() shows messages of this kind.
+  static bool shown_on_hud(MessageKind kind) {
+    switch (kind) {
+      case MessageKind::kBanner:
+      case MessageKind::kInfo:
+      case MessageKind::kProgress:
+      case MessageKind::kStepStarted: return false;
+      case MessageKind::kStepFinished:
+      case MessageKind::kStepSkipped:
+      case MessageKind::kStepFailed:
+      case MessageKind::kProcedureEnded:
+      case MessageKind::kHint:
+      case MessageKind::kWarning:
+      case MessageKind::kError: return true;
+    }
+    return true;
   }
 
   /// Snapshot + HUD from the world and the procedure, between steps.
@@ -42,7 +59,7 @@ class SessionHud {
       std::snprintf(buf, sizeof buf, "excess force: %.2f N (limit %.1f N)", e.force, e.threshold);
       push(buf);
     }
-    if (!ev.strain_over_limit.empty()) push("tissue torn: strain over the tear limit");
+    if (!ev.tear.empty()) push("tear: strain over the tear limit");
     viewer::HudInfo& h = frame.hud;
     h.title = scenario_.info.title.empty() ? scenario_.info.name : scenario_.info.title;
     const int step = runner.current_step();
