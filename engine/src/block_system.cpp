@@ -55,9 +55,9 @@ void BlockSystem::multiply(const double* x, double* y) const {
          k < row_begin[static_cast<std::size_t>(i) + 1]; ++k) {
       const Mat3& b = block[static_cast<std::size_t>(k)];
       const double* xc = x + 3 * col[static_cast<std::size_t>(k)];
-      s0 += b.m[0][0] * xc[0] + b.m[0][1] * xc[1] + b.m[0][2] * xc[2];
-      s1 += b.m[1][0] * xc[0] + b.m[1][1] * xc[1] + b.m[1][2] * xc[2];
-      s2 += b.m[2][0] * xc[0] + b.m[2][1] * xc[1] + b.m[2][2] * xc[2];
+      s0 += b(0, 0) * xc[0] + b(0, 1) * xc[1] + b(0, 2) * xc[2];
+      s1 += b(1, 0) * xc[0] + b(1, 1) * xc[1] + b(1, 2) * xc[2];
+      s2 += b(2, 0) * xc[0] + b(2, 1) * xc[1] + b(2, 2) * xc[2];
     }
     y[3 * i] = s0;
     y[3 * i + 1] = s1;
@@ -118,7 +118,7 @@ int BlockCg::solve(const BlockSystem& a, const std::vector<std::uint8_t>& fixed,
       const Mat3& d = inv_diag[static_cast<std::size_t>(i)];
       const double* v = in + 3 * i;
       for (int rr = 0; rr < 3; ++rr)
-        out[3 * i + rr] = d.m[rr][0] * v[0] + d.m[rr][1] * v[1] + d.m[rr][2] * v[2];
+        out[3 * i + rr] = d(rr, 0) * v[0] + d(rr, 1) * v[1] + d(rr, 2) * v[2];
     }
     apply_fixed(out);
   };

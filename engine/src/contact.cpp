@@ -244,9 +244,9 @@ Vec3 spring_force_on_node(const Attachment& a, const TissueState& s) {
   const std::size_t i = static_cast<std::size_t>(a.node);
   return a.stiffness * (a.anchor - s.pos[i]) + a.damping * (a.anchor_vel - s.vel[i]);
 }
-void add_outer(std::array<double, 9>& m, const Vec3& n, double k) {
+void add_outer(Mat3& m, const Vec3& n, double k) {
   for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) m[static_cast<std::size_t>(3 * r + c)] -= k * n[r] * n[c];
+    for (int c = 0; c < 3; ++c) m(r, c) -= k * n[r] * n[c];
 }
 }  // namespace
 
@@ -254,7 +254,7 @@ void World::Impl::accumulate_instrument_forces() {
   for (detail::InstrumentRuntime& inst : instruments) {
     inst.force = Vec3{};
     inst.contact_count = 0;
-    inst.force_model.stiffness.fill(0.0);
+    inst.force_model.stiffness = Mat3{};
     std::fill(inst.contact_per_tissue.begin(), inst.contact_per_tissue.end(), 0);
   }
   // contacts: the node is pushed by k*(anchor - x); the instrument feels the opposite
@@ -272,7 +272,7 @@ void World::Impl::accumulate_instrument_forces() {
   for (const detail::GraspSpring& g : grasp_springs) {
     detail::InstrumentRuntime& inst = instruments[static_cast<std::size_t>(g.instrument)];
     inst.force -= spring_force_on_node(g.spring, tissues[static_cast<std::size_t>(g.tissue)].state);
-    for (std::size_t k = 0; k < 3; ++k) inst.force_model.stiffness[4 * k] -= g.spring.stiffness;
+    for (int k = 0; k < 3; ++k) inst.force_model.stiffness(k, k) -= g.spring.stiffness;
   }
 }
 

@@ -5,12 +5,12 @@ namespace trocar::detail {
 namespace {
 inline void add_scaled(Mat3& dst, const Mat3& src, double s) {
   for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) dst.m[r][c] += s * src.m[r][c];
+    for (int c = 0; c < 3; ++c) dst(r, c) += s * src(r, c);
 }
 inline void add_diag(Mat3& dst, double s) {
-  dst.m[0][0] += s;
-  dst.m[1][1] += s;
-  dst.m[2][2] += s;
+  dst(0, 0) += s;
+  dst(1, 1) += s;
+  dst(2, 2) += s;
 }
 }  // namespace
 
@@ -41,7 +41,7 @@ void assemble_system(const TissueModel& model, std::span<const Vec3> pos,
       if (l > 0.0) {
         const Vec3 nrm = d / l;
         for (int r = 0; r < 3; ++r)
-          for (int cc = 0; cc < 3; ++cc) total.m[r][cc] += damping_coef * c * nrm[r] * nrm[cc];
+          for (int cc = 0; cc < 3; ++cc) total(r, cc) += damping_coef * c * nrm[r] * nrm[cc];
       }
     }
     add_scaled(sys.block[static_cast<std::size_t>(sys.diag_slot[static_cast<std::size_t>(a)])],
@@ -78,7 +78,7 @@ void to_eigen(const BlockSystem& sys, const std::vector<std::uint8_t>& fixed,
       const Mat3& b = sys.block[static_cast<std::size_t>(k)];
       for (int r = 0; r < 3; ++r)
         for (int c = 0; c < 3; ++c)
-          triplets.emplace_back(3 * i + r, 3 * j + c, b.m[r][c]);
+          triplets.emplace_back(3 * i + r, 3 * j + c, b(r, c));
     }
   }
   out.resize(3 * n, 3 * n);

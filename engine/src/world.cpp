@@ -10,6 +10,7 @@
 #include <set>
 #include <utility>
 
+#include "trocar/world_haptics.h"
 #include "world_impl.h"
 
 namespace trocar {
@@ -405,12 +406,9 @@ InstrumentInput World::input_for_tip(InstrumentId id, const Vec3& tip, double ro
   in.jaw_closed = jaw_closed;
   const std::int32_t i = impl_->index(id);
   if (i < 0) return in;
-  const InstrumentDef& d = impl_->instruments[static_cast<std::size_t>(i)].def;
-  Vec3 dir = tip - d.port;
-  if (norm(dir) < 1e-9) dir = impl_->instruments[static_cast<std::size_t>(i)].pose.axis;
-  const Vec3 axis = normalized(dir);
-  const Vec3 handle = tip - (d.shaft_length + d.jaw_length) * axis;
-  in.handle_offset = (handle - d.port) / d.motion_scale;
+  // the haptic bridge's inverse kinematics (trocar/world_haptics.h), the current axis as fallback
+  const detail::InstrumentRuntime& inst = impl_->instruments[static_cast<std::size_t>(i)];
+  in.handle_offset = handle_offset_for_tip(inst.def, tip, inst.pose.axis);
   return in;
 }
 

@@ -88,8 +88,8 @@ void World::Impl::update_strain_and_events(double dt) {
     // haptic model around the current tip
     inst.force_model.f0 = inst.force;
     inst.force_model.x0 = inst.pose.tip;
-    inst.force_model.time = time;
-    inst.force_model.step = step_count;
+    inst.force_model.t0 = time;
+    inst.force_model.sequence = step_count;
   }
   // spring strain, per-node colouring, over-limit events (rising edge)
   for (std::size_t ti = 0; ti < tissues.size(); ++ti) {

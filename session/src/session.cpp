@@ -23,7 +23,6 @@ using namespace trocar::lua;  // the scenario, procedure and effect types this l
 namespace {
 
 constexpr double kJawOpenAngle = 0.5236;  // rad, keyframe jaw angle for "open"
-constexpr double kJawClosedBelow = 0.05;  // rad: a device jaw angle below this counts as closed
 constexpr double kTrajectoryGrace = 2.0;  // s the session waits after a scripted trajectory ends
 
 std::string fmtd(const char* f, double v) {
@@ -87,7 +86,7 @@ Result<DeviceChoice> open_device(const Scenario& s, const std::string& spec_in,
           k.t = tk.t;
           k.position = tk.tip;
           k.jaw_angle = tk.jaw_closed ? 0.0 : kJawOpenAngle;
-          k.buttons = tk.jaw_closed ? haptics::kButtonJawClose : 0u;
+          k.buttons = tk.jaw_closed ? kButtonJawClose : kButtonNone;
           keys.push_back(k);
         }
       }
@@ -234,10 +233,15 @@ Result<SessionResult> run_session(Scenario& scenario, const SessionOptions& opti
   const double dt = scenario.info.dt;
   std::vector<double> step_times;
   step_times.reserve(static_cast<std::size_t>(std::min(scenario.info.duration, 600.0) / dt) + 16);
+  // the engine's haptic bridge: the device in handle space (a tip-reporting device, e.g. a scripted
+  // trajectory, behind the port adapter), its reading -> the instrument input (roll included), the
+  // handle-space force model (fulcrum lever included) -> the device
+  DeviceBridge bridge(world, tool, *dev.device);
+  haptics::Device& device = bridge.device();
   // realtime: the 1 kHz haptic thread on the device; started before wall0 so both clocks line up
-  SessionHaptics hap(dev.device->limits(), dt, scenario.info.duration);
+  SessionHaptics hap(device.limits(), dt, scenario.info.duration);
   if (options.realtime && abort_reason.empty()) {
-    if (auto r = hap.start(*dev.device, print); !r.ok()) abort_reason = "the haptic loop did not start: " + r.error().message();
+    if (auto r = hap.start(device, print); !r.ok()) abort_reason = "the haptic loop did not start: " + r.error().message();
   }
   const auto wall0 = std::chrono::steady_clock::now();
   if (hap.threaded()) hap.mark_sim_start();
@@ -247,6 +251,7 @@ Result<SessionResult> run_session(Scenario& scenario, const SessionOptions& opti
   double peak_force = 0.0;
   std::string end_reason;
   haptics::DeviceInput in;
+  in.position = world.instrument_input(tool).handle_offset;  // handle space: until the first reading
   Vec3 last_tip = world.instrument_tip(tool);
 
   while (abort_reason.empty() && !runner.finished()) {
@@ -271,14 +276,15 @@ Result<SessionResult> run_session(Scenario& scenario, const SessionOptions& opti
       }
       in = hap.input_at(t);
     } else {
-      st = dev.device->read(t, &in);
+      st = device.read(t, &in);
     }
     if (st == haptics::DeviceStatus::kFailed) {
       abort_reason = "device " + dev.name + " failed";
       break;
     }
-    const bool jaw_closed = (in.buttons & haptics::kButtonJawClose) != 0 || in.jaw_angle < kJawClosedBelow;
-    world.set_instrument_input(tool, world.input_for_tip(tool, in.position, 0.0, jaw_closed));
+    const InstrumentInput input = bridge.instrument_input(in);
+    const bool jaw_closed = input.jaw_closed;
+    world.set_instrument_input(tool, input);
 
     const auto s0 = std::chrono::steady_clock::now();
     const WorldStepReport rep = world.step(dt);
@@ -299,14 +305,14 @@ Result<SessionResult> run_session(Scenario& scenario, const SessionOptions& opti
     const Vec3 f = world.instrument_force(tool);
     peak_force = std::max(peak_force, norm(f));
     if (hap.threaded()) {
-      hap.publish(world, tool, in, rep.flags);
+      hap.publish(bridge, world, rep.flags);
     } else {
-      const haptics::TickResult tick = hap.tick_sync(world.time(), st, in, world, tool, rep.flags);
+      const haptics::TickResult tick = hap.tick_sync(world.time(), st, in, bridge, world, rep.flags);
       if (tick.end_session) {
         abort_reason = "device " + dev.name + " stopped answering";
         break;
       }
-      dev.device->write(tick.output);
+      device.write(tick.output);
     }
     const Vec3 tip = world.instrument_tip(tool);
     if (recorder) {
@@ -318,6 +324,10 @@ Result<SessionResult> run_session(Scenario& scenario, const SessionOptions& opti
         smp.vel[k] = static_cast<float>(v[k]);
         smp.force[k] = static_cast<float>(f[k]);
       }
+      smp.quat[0] = static_cast<float>(in.orientation.w);  // the device's, so a replay has the roll
+      smp.quat[1] = static_cast<float>(in.orientation.x);
+      smp.quat[2] = static_cast<float>(in.orientation.y);
+      smp.quat[3] = static_cast<float>(in.orientation.z);
       smp.jaw = static_cast<float>(jaw_closed ? 0.0 : kJawOpenAngle);
       smp.buttons = static_cast<std::uint16_t>(in.buttons);
       smp.instrument = static_cast<std::uint8_t>(tool_index);

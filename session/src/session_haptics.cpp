@@ -19,24 +19,6 @@ haptics::HapticSettings settings_for(const haptics::DeviceLimits& limits, double
 
 }  // namespace
 
-haptics::LocalForceModel tip_space_force_model(const World& world, InstrumentId id,
-                                               const haptics::DeviceInput& in, double loop_time,
-                                               std::uint32_t step_flags) {
-  haptics::LocalForceModel out;
-  const LocalForceModel m = world.force_model(id);
-  out.sequence = world.step_count();
-  out.t0 = loop_time;
-  out.x0 = in.position;
-  out.v0 = in.linear_velocity;
-  for (int i = 0; i < 9; ++i) out.stiffness.m[i] = m.stiffness[static_cast<std::size_t>(i)];
-  // re-centre F = f0 + K (x - x0_world) on the device reading (they differ only by the inverse
-  // kinematics' round-off: the instrument is kinematic)
-  out.f0 = m.f0 + out.stiffness * (in.position - m.x0);
-  const bool idle = world.contact_count(id) == 0 && world.grasped_count(id) == 0;
-  out.flags = ((step_flags & kStepNonFinite) ? haptics::kModelBad : 0u) | (idle ? haptics::kModelNoForce : 0u);
-  return out;
-}
-
 SessionHaptics::SessionHaptics(const haptics::DeviceLimits& limits, double physics_dt, double expected_seconds)
     : limits_(limits), dt_(physics_dt), core_(settings_for(limits, physics_dt)) {
   // one period per ms (threaded) or per step (synchronous), plus slack; capped at one hour
@@ -97,15 +79,14 @@ haptics::DeviceInput SessionHaptics::input_at(double t) const {
   return in;
 }
 
-void SessionHaptics::publish(const World& world, InstrumentId id, const haptics::DeviceInput& in,
-                             std::uint32_t step_flags) {
-  loop_.publish(tip_space_force_model(world, id, in, loop_.now(), step_flags));
+void SessionHaptics::publish(const DeviceBridge& bridge, const World& world, std::uint32_t step_flags) {
+  loop_.publish(bridge.force_model(world, loop_.now(), step_flags));
 }
 
 haptics::TickResult SessionHaptics::tick_sync(double now, haptics::DeviceStatus status,
-                                              const haptics::DeviceInput& in, const World& world,
-                                              InstrumentId id, std::uint32_t step_flags) {
-  const haptics::TickResult r = core_.tick(now, status, in, tip_space_force_model(world, id, in, now, step_flags));
+                                              const haptics::DeviceInput& in, const DeviceBridge& bridge,
+                                              const World& world, std::uint32_t step_flags) {
+  const haptics::TickResult r = core_.tick(now, status, in, bridge.force_model(world, now, step_flags));
   record(last_now_ < 0.0 ? -1.0 : now - last_now_, false, r);
   last_now_ = now;
   return r;

@@ -8,10 +8,9 @@
 // thread with the simulated clock, so the force written to the device goes through the same
 // clamp / rate limit / fade as in the threaded mode.
 //
-// The device of a session reports the instrument TIP in world coordinates (scripted trajectories
-// are written in tip space and the session drives the world through inverse kinematics), so the
-// model published is the world's tip-space model re-centred on the device reading: J = I, i.e.
-// world_haptics.h's device_force_model() for a device that already lives in tip space.
+// The device side goes through the engine's haptic bridge (trocar/world_haptics.h, DeviceBridge):
+// the loop runs on the bridge's handle-space device (a tip-reporting device is behind the port
+// adapter) and the model published is the bridge's handle-space model, fulcrum lever included.
 #pragma once
 
 #include <atomic>
@@ -25,16 +24,11 @@
 #include "trocar/session/haptic_stats.h"
 #include "trocar/result.h"
 #include "trocar/world.h"
+#include "trocar/world_haptics.h"
 
 #include "trocar/metrics/store.h"
 
 namespace trocar::session {
-
-/// The world's tip force model about the device reading `in` (tip space), stamped with
-/// `loop_time` (s). kModelBad when the step went non-finite, kModelNoForce without contact or grasp.
-haptics::LocalForceModel tip_space_force_model(const World& world, InstrumentId id,
-                                               const haptics::DeviceInput& in, double loop_time,
-                                               std::uint32_t step_flags);
 
 class SessionHaptics {
  public:
@@ -59,13 +53,14 @@ class SessionHaptics {
   /// one skip a reading: a 2 ms jump of the tool in one step. Call mark_sim_start() at t = 0.
   haptics::DeviceInput input_at(double t) const;
   void mark_sim_start() { sim_offset_ = loop_.now(); }
-  /// Publishes the world's model after a step (physics thread).
-  void publish(const World& world, InstrumentId id, const haptics::DeviceInput& in, std::uint32_t step_flags);
+  /// Publishes the bridge's handle-space model after a step (physics thread).
+  void publish(const DeviceBridge& bridge, const World& world, std::uint32_t step_flags);
 
   // ---- synchronous mode ----
-  /// One tick at simulated time `now` (s) with the model of the step just taken.
+  /// One tick at simulated time `now` (s) with the bridge's model of the step just taken; `in` is
+  /// the handle-space reading of the bridge's device.
   haptics::TickResult tick_sync(double now, haptics::DeviceStatus status, const haptics::DeviceInput& in,
-                                const World& world, InstrumentId id, std::uint32_t step_flags);
+                                const DeviceBridge& bridge, const World& world, std::uint32_t step_flags);
 
   /// Stops the loop (threaded) and returns the statistics. Call once, at the end.
   HapticStats finish();

@@ -9,7 +9,9 @@
 #include <thread>
 
 #include "trocar/haptics/device_factory.h"
+#include "trocar/device_plugin.h"
 #include "trocar/haptics/haptic_loop.h"
+#include "trocar/world_haptics.h"
 
 using namespace trocar;
 using namespace trocar::haptics;
@@ -112,4 +114,47 @@ TEST_CASE("plugin: a device that stops answering ends the loop cleanly", "[hapti
   CHECK(loop.report().end_reason == LoopEnd::kDeviceLost);
   CHECK(loop.report().ticks == 31);  // 30 good reads, the 31st fails
   CHECK(loop.report().message.find("device stopped answering") != std::string::npos);
+}
+
+TEST_CASE("plugin: the ABI's button bits are the engine's, and they reach the instrument",
+          "[haptics][plugin][bridge]") {
+  // bit for bit: TROCAR_BUTTON_* (plugin ABI v1) = InstrumentButton; reserved bits are dropped
+  CHECK(buttons_from_plugin(0u) == kButtonNone);
+  CHECK(buttons_from_plugin(TROCAR_BUTTON_JAW_CLOSE) == kButtonJawClose);
+  CHECK(buttons_from_plugin(TROCAR_BUTTON_STAPLE_FIRE) == kButtonStapleFire);
+  CHECK(buttons_from_plugin(TROCAR_BUTTON_CAUTERY) == kButtonCautery);
+  CHECK(buttons_from_plugin(TROCAR_BUTTON_JAW_CLOSE | TROCAR_BUTTON_CAUTERY | 0x80u | 0x80000000u) ==
+        (kButtonJawClose | kButtonCautery));
+  CHECK(kButtonKnownMask == 0x7u);
+
+  // through a loaded plugin (buttons = jaw | cautery = 5, roll 0.4 rad about -z) and the engine's
+  // bridge into a world's instrument: a vertical grasper, the simulated tip 1 cm below its port
+  auto dev = make_device("plugin:" + kPlugin + ":radius=0,cz=-0.01,buttons=5,roll=0.4");
+  REQUIRE(dev.ok());
+  CHECK((*dev)->frame() == DeviceFrame::kTip);  // ABI v1 reports the tool tip
+  WorldDef def;
+  InstrumentDef tool;
+  tool.name = "grasper";
+  tool.port = Vec3{0.0, 0.0, 0.1};
+  tool.initial_tip = Vec3{0.0, 0.0, -0.01};
+  def.instruments.push_back(tool);
+  auto w = create_world(std::move(def));
+  REQUIRE(w.ok());
+  World& world = w.value();
+  const InstrumentId id = world.find_instrument("grasper");
+  DeviceBridge bridge(world, id, **dev);
+  REQUIRE(bridge.adapted());
+  DeviceInput in;
+  REQUIRE(bridge.device().read(0.0, &in) == DeviceStatus::kOk);
+  CHECK(in.buttons == (kButtonJawClose | kButtonCautery));
+  const InstrumentInput ii = bridge.instrument_input(in);
+  CHECK(ii.buttons == (kButtonJawClose | kButtonCautery));
+  CHECK(ii.jaw_closed);  // bit 0 is the jaw, on both sides of the ABI
+  CHECK(ii.roll == Approx(0.4).epsilon(1e-9));
+  // the plugin's tip is 11 cm below the port: the handle 21 cm above it
+  CHECK(norm(ii.handle_offset - Vec3{0.0, 0.0, 0.21}) < 1e-12);
+  world.set_instrument_input(id, ii);
+  world.step(1e-3);
+  CHECK(norm(world.instrument_tip(id) - Vec3{0.0, 0.0, -0.01}) < 1e-12);
+  CHECK(world.instrument_pose(id).roll == Approx(0.4).epsilon(1e-9));
 }

@@ -55,7 +55,7 @@ TEST_CASE("contact: the instrument feels the opposite of what the supports carry
   // the published haptic model is consistent with the force and is stiff along +z
   const LocalForceModel hm = world.force_model(tool);
   CHECK(norm(hm.f0 - f) < 1e-12);
-  CHECK(hm.stiffness[8] < 0.0);
+  CHECK(hm.stiffness(2, 2) < 0.0);
   CHECK(norm(hm.x0 - world.instrument_tip(tool)) < 1e-12);
 }
 

@@ -70,7 +70,7 @@ TEST_CASE("grasp: closing on a sheet holds the nodes between the jaws, opening f
   CHECK(s.pos[0].z == 0.0);
   // the tissue pulls the tool down, and the haptic model carries the grasp springs' stiffness
   CHECK(world.instrument_force(tool).z < -0.01);
-  CHECK(world.force_model(tool).stiffness[0] <= -n * 200.0 + 1e-9);
+  CHECK(world.force_model(tool).stiffness(0, 0) <= -n * 200.0 + 1e-9);
 
   // open: released, event carries the count, and the sheet springs back towards its plane
   world.set_instrument_input(tool, world.input_for_tip(tool, world.instrument_tip(tool), 0.0, false));

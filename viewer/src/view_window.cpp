@@ -34,7 +34,7 @@ haptics::DeviceStatus KeyboardMouseDevice::read(double now, haptics::DeviceInput
   out->orientation = haptics::Quat{std::cos(0.5 * roll_), axis_.x * std::sin(0.5 * roll_),
                                    axis_.y * std::sin(0.5 * roll_), axis_.z * std::sin(0.5 * roll_)};
   out->jaw_angle = jaw_closed_ ? 0.0 : 0.5236;
-  out->buttons = buttons_ | (jaw_closed_ ? haptics::kButtonJawClose : 0u);
+  out->buttons = buttons_ | (jaw_closed_ ? kButtonJawClose : kButtonNone);
   return haptics::DeviceStatus::kOk;
 }
 
@@ -57,8 +57,8 @@ bool KeyboardMouseDevice::key(const std::string& k, bool down) {
     buttons_ = down ? (buttons_ | bit) : (buttons_ & ~bit);
     return true;
   };
-  if (k == "1") return button(haptics::kButtonStapleFire);
-  if (k == "2") return button(haptics::kButtonCautery);
+  if (k == "1") return button(kButtonStapleFire);
+  if (k == "2") return button(kButtonCautery);
   if (!down) return false;
   const double s = kKeyStep;
   if (k == "w" || k == "W" || k == "Up") tip_ = tip_ + s * up_;

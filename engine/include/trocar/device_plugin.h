@@ -42,15 +42,18 @@ extern "C" {
 #define TROCAR_DEVICE_NO_DATA 1
 #define TROCAR_DEVICE_FAILED (-1)
 
-/* bits of TrocarDeviceState.buttons */
+/* bits of TrocarDeviceState.buttons: the same bits as Trocar's InstrumentButton
+ * (trocar/instrument_buttons.h), so they cross the plugin boundary unchanged; other bits are
+ * reserved (set them to zero; Trocar drops them). */
 #define TROCAR_BUTTON_JAW_CLOSE 0x1u
 #define TROCAR_BUTTON_STAPLE_FIRE 0x2u
 #define TROCAR_BUTTON_CAUTERY 0x4u
 
 typedef struct TrocarDeviceState {
   double time;                /* s, the `now` passed to read_state */
-  double position[3];         /* m, tool tip */
-  double orientation[4];      /* w, x, y, z */
+  double position[3];         /* m, tool tip, world frame (Trocar converts it to the handle
+                                 through the port: docs/haptics.md, "Device convention") */
+  double orientation[4];      /* w, x, y, z; its twist about the shaft is the instrument roll */
   double linear_velocity[3];  /* m/s */
   double angular_velocity[3]; /* rad/s, world frame */
   double jaw_angle;           /* rad, 0 = closed */
@@ -59,7 +62,7 @@ typedef struct TrocarDeviceState {
 } TrocarDeviceState;
 
 typedef struct TrocarDeviceCommand {
-  double force[3];  /* N, on the user's hand */
+  double force[3];  /* N, on the user's hand at the handle (includes the port's lever), world frame */
   double torque[3]; /* N*m; ignore on 3-DOF devices */
 } TrocarDeviceCommand;
 

@@ -12,13 +12,6 @@
 
 namespace trocar {
 
-/// A 3x3 matrix, row-major.
-struct Mat3 {
-  double m[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
-  double& operator()(int r, int c) { return m[r][c]; }
-  double operator()(int r, int c) const { return m[r][c]; }
-};
-
 /// Force on end a of a spring (a at xa, b at xb), N. Zero if the ends coincide.
 Vec3 spring_force_on_a(const Vec3& xa, const Vec3& xb, double rest_length, double stiffness,
                        double preload);

@@ -45,6 +45,8 @@
 #include <string_view>
 #include <vector>
 
+#include "trocar/haptics/local_model.h"
+#include "trocar/instrument_buttons.h"
 #include "trocar/render_snapshot.h"
 #include "trocar/result.h"
 #include "trocar/step.h"
@@ -203,21 +205,17 @@ struct WorldDef {
 // ---------------------------------------------------------------------------------------------
 // inputs
 
-/// Buttons on the device, as bits.
-enum InstrumentButtons : std::uint32_t {
-  kButtonNone = 0,
-  kButtonPrimary = 1u << 0,   // e.g. fire stapler, cautery on (not used by the world yet)
-  kButtonSecondary = 1u << 1,
-};
-
 /// What the device (or a script) sets each step. The handle offset is measured from the port in
 /// world axes, before motion scaling; it must point out of the body (the side away from the tip).
+/// A haptic device's reading becomes this input through the engine's bridge
+/// (trocar/world_haptics.h, DeviceBridge): the device's handle position is handle_offset and the
+/// twist of its orientation about the shaft is roll (docs/haptics.md, "Device convention").
 struct InstrumentInput {
   Vec3 handle_offset;                  // m, handle position relative to the port (device units)
   Vec3 handle_velocity;                // m/s, informational (recorded; the world differentiates poses)
   double roll = 0.0;                   // rad, rotation about the shaft axis (jaw plane)
   bool jaw_closed = false;             // closing on tissue grasps; opening releases
-  std::uint32_t buttons = kButtonNone;
+  std::uint32_t buttons = kButtonNone;  // InstrumentButton bits (trocar/instrument_buttons.h)
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -237,17 +235,15 @@ struct InstrumentPose {
   bool jaw_closed = false;
 };
 
-/// Local linear model of the force the tissue puts on the instrument tip, for the haptic loop:
-///   F(x) = f0 + K (x - x0),  x = tip position (m), F in N.
-/// K (N/m, row-major 3x3, usually negative semi-definite) is the sum of the active contact and grasp
-/// springs' stiffness; valid around x0 until the next step.
-struct LocalForceModel {
-  Vec3 f0;                                 // N, force on the instrument at x0
-  std::array<double, 9> stiffness{};       // N/m, dF/dx, row-major
-  Vec3 x0;                                 // m, tip position the model is taken at
-  double time = 0.0;                       // s, world time of the step that produced it
-  std::uint64_t step = 0;                  // world step count
-};
+/// Local linear model of the force the tissue puts on the instrument tip: the haptic loop's one
+/// model type (trocar/haptics/local_model.h), here in TIP space, world axes:
+///   F(x) = f0 + stiffness (x - x0),  x = tip position (m), F in N.
+/// World::force_model() fills x0 (the tip after the step), f0, stiffness (K, N/m, row-major,
+/// usually negative semi-definite: the sum of the active contact and grasp springs), t0 (s, world
+/// time of the step) and sequence (the world step count); v0, damping, the coupling terms, torque
+/// and flags stay zero. Valid around x0 until the next step. The haptic bridge
+/// (trocar/world_haptics.h) maps it to the device's handle space.
+using LocalForceModel = haptics::LocalForceModel;
 
 /// A tissue node held by an instrument's jaws.
 struct GraspedNode {

@@ -9,7 +9,9 @@
  * ARGS: comma-separated key=value pairs, all optional:
  *   radius, freq, cx, cy, cz, mass, damping, hand_k, hand_b, max_force, max_force_rate,
  *   fail_after (answer TROCAR_DEVICE_FAILED after this many reads; 0 = never), fail_open (1 = open
- *   fails, to test error reporting).
+ *   fails, to test error reporting), buttons (the TROCAR_BUTTON_* bits every reading reports, as
+ *   an integer; default 0), roll (rad: every reading's orientation is a rotation by `roll` about
+ *   -z, the shaft axis of a vertical instrument; default 0).
  */
 #include <math.h>
 #include <stdio.h>
@@ -23,6 +25,8 @@ typedef struct SimDevice {
   double mass, damping, hand_k, hand_b;
   double max_force, max_force_rate;
   long fail_after, reads;
+  unsigned buttons;
+  double roll;
   double t;        /* s, time integrated to */
   double x[3];     /* m */
   double v[3];     /* m/s */
@@ -55,6 +59,8 @@ static int set_arg(SimDevice* d, const char* key, double value) {
   else if (strcmp(key, "max_force") == 0) d->max_force = value;
   else if (strcmp(key, "max_force_rate") == 0) d->max_force_rate = value;
   else if (strcmp(key, "fail_after") == 0) d->fail_after = (long)value;
+  else if (strcmp(key, "buttons") == 0) d->buttons = (unsigned)value;
+  else if (strcmp(key, "roll") == 0) d->roll = value;
   else if (strcmp(key, "fail_open") == 0) return value != 0.0 ? -2 : 0;
   else return -1;
   return 0;
@@ -156,8 +162,10 @@ static int sim_read(void* device, double now, TrocarDeviceState* out) {
     out->position[i] = d->x[i];
     out->linear_velocity[i] = d->v[i];
   }
-  out->orientation[0] = 1.0;
+  out->orientation[0] = cos(0.5 * d->roll);
+  out->orientation[3] = -sin(0.5 * d->roll);
   out->jaw_angle = 0.3;
+  out->buttons = d->buttons;
   return TROCAR_DEVICE_OK;
 }
 

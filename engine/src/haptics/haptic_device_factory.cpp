@@ -12,6 +12,21 @@
 #include "trocar/haptics/scripted_device.h"
 
 namespace trocar::haptics {
+
+// The plugin ABI's button bits are the engine's (trocar/instrument_buttons.h): a plugin built
+// against device_plugin.h keeps working if either list changes only by appending bits.
+static_assert(TROCAR_BUTTON_JAW_CLOSE == kButtonJawClose, "plugin ABI bit 0 is the jaw");
+static_assert(TROCAR_BUTTON_STAPLE_FIRE == kButtonStapleFire, "plugin ABI bit 1 is the stapler");
+static_assert(TROCAR_BUTTON_CAUTERY == kButtonCautery, "plugin ABI bit 2 is the cautery pedal");
+
+std::uint32_t buttons_from_plugin(std::uint32_t plugin_buttons) {
+  std::uint32_t out = kButtonNone;
+  if (plugin_buttons & TROCAR_BUTTON_JAW_CLOSE) out |= kButtonJawClose;
+  if (plugin_buttons & TROCAR_BUTTON_STAPLE_FIRE) out |= kButtonStapleFire;
+  if (plugin_buttons & TROCAR_BUTTON_CAUTERY) out |= kButtonCautery;
+  return out;
+}
+
 namespace {
 
 std::string dl_error() {
@@ -44,7 +59,7 @@ class PluginDevice final : public Device {
     out->linear_velocity = {s.linear_velocity[0], s.linear_velocity[1], s.linear_velocity[2]};
     out->angular_velocity = {s.angular_velocity[0], s.angular_velocity[1], s.angular_velocity[2]};
     out->jaw_angle = s.jaw_angle;
-    out->buttons = s.buttons;
+    out->buttons = buttons_from_plugin(s.buttons);
     return DeviceStatus::kOk;
   }
 

@@ -10,32 +10,46 @@
 #include <cstdint>
 
 #include "trocar/haptics/quat.h"
+#include "trocar/instrument_buttons.h"
 #include "trocar/vec3.h"
 
 namespace trocar::haptics {
 
-/// Instrument buttons, as bits of DeviceInput::buttons.
-enum Button : std::uint32_t {
-  kButtonNone = 0,
-  kButtonJawClose = 1u << 0,    ///< grasper jaw closed (or scissors closed)
-  kButtonStapleFire = 1u << 1,  ///< stapler trigger
-  kButtonCautery = 1u << 2,     ///< cautery foot pedal
+/// Instrument buttons, as bits of DeviceInput::buttons: the engine's one button enum
+/// (trocar/instrument_buttons.h; bit 0 jaw close, bit 1 staple fire, bit 2 cautery, as the plugin ABI).
+using Button = trocar::InstrumentButton;
+using trocar::kButtonCautery;
+using trocar::kButtonJawClose;
+using trocar::kButtonNone;
+using trocar::kButtonStapleFire;
+
+/// Which point of the instrument DeviceInput::position (and linear_velocity) is. The engine's
+/// haptic bridge (trocar/world_haptics.h) works in HANDLE space; a kTip device is put behind its
+/// port adapter (TipToHandleDevice), which converts the reading to the handle through the port.
+/// See docs/haptics.md, "Device convention".
+enum class DeviceFrame : std::uint8_t {
+  kHandle = 0,  ///< position = handle offset from the port (world axes, m of device motion, before
+                ///< InstrumentDef::motion_scale): InstrumentInput::handle_offset
+  kTip = 1,     ///< position = instrument tip in the world frame (scripted keyframes, replays,
+                ///< plugins of ABI v1, the viewer's mouse)
 };
 
 /// One reading of the instrument, taken at `time`.
 struct DeviceInput {
   double time = 0.0;           // s, loop clock (seconds since the loop started)
-  Vec3 position;               // m, instrument tip in the world frame
-  Quat orientation;            // rotation of the handle/tip frame into the world frame
-  Vec3 linear_velocity;        // m/s of the tip
+  Vec3 position;               // m, the handle offset or the tip (Device::frame()), world axes
+  Quat orientation;            // rotation of the instrument frame into the world frame; its twist
+                               // about the shaft axis is the instrument's roll (identity = roll 0)
+  Vec3 linear_velocity;        // m/s of `position`
   Vec3 angular_velocity;       // rad/s, world frame
   double jaw_angle = 0.0;      // rad, 0 = closed
-  std::uint32_t buttons = 0;   // Button bits
+  std::uint32_t buttons = 0;   // InstrumentButton bits
 };
 
 /// What the loop commands. `torque` is ignored by 3-DOF devices.
 struct DeviceOutput {
-  Vec3 force;    // N, applied to the user's hand at the tip, world frame
+  Vec3 force;    // N, applied to the user's hand at the handle (handle space: the port's lever is
+                 // included), world frame
   Vec3 torque;   // N*m
 };
 
@@ -60,6 +74,9 @@ class Device {
   virtual ~Device();
   /// Short name for logs and reports, e.g. "scripted:path.csv".
   virtual const char* name() const = 0;
+  /// What DeviceInput::position is. Devices that report the tip (the default) are adapted to the
+  /// handle by the engine's bridge; a device that reports the handle overrides this.
+  virtual DeviceFrame frame() const { return DeviceFrame::kTip; }
   virtual DeviceLimits limits() const = 0;
   /// Reads the instrument at loop time `now` (s). Called once per tick from the haptic thread.
   virtual DeviceStatus read(double now, DeviceInput* out) = 0;

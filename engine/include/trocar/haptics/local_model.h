@@ -19,15 +19,8 @@
 
 namespace trocar::haptics {
 
-/// Row-major 3x3 matrix.
-struct Mat3 {
-  double m[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
-  static constexpr Mat3 diagonal(double d) { return Mat3{{d, 0, 0, 0, d, 0, 0, 0, d}}; }
-};
-constexpr Vec3 operator*(const Mat3& a, const Vec3& v) {
-  return {a.m[0] * v.x + a.m[1] * v.y + a.m[2] * v.z, a.m[3] * v.x + a.m[4] * v.y + a.m[5] * v.z,
-          a.m[6] * v.x + a.m[7] * v.y + a.m[8] * v.z};
-}
+/// Row-major 3x3 matrix: the engine's one Mat3 (trocar/vec3.h).
+using trocar::Mat3;
 
 enum ModelFlags : std::uint32_t {
   kModelOk = 0,

@@ -12,9 +12,10 @@
 //   A / D or Left / Right    tip left / right in the image
 //   I / K or mouse wheel     insert / retract along the shaft
 //   left-button drag         tip follows the mouse in the image plane (0.1 mm per pixel)
-//   Q / E                    roll the instrument -/+ 10 degrees (recorded; the world ignores roll)
+//   Q / E                    roll the instrument -/+ 10 degrees about the shaft (the device's
+//                            orientation; the engine's bridge turns the jaw plane by its twist)
 //   Space                    toggle the jaws (open <-> closed)
-//   1 / 2 (held)             primary button: staple fire / cautery
+//   1 / 2 (held)             buttons: staple fire (bit 1) / cautery (bit 2), InstrumentButton bits
 //   Esc or closing the window ends the session (it is still scored and stored)
 #pragma once
 
