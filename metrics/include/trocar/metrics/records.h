@@ -18,9 +18,10 @@ struct ToolSample {
   float pos[3] = {0, 0, 0};              // m, tool tip position, world frame
   float quat[4] = {1, 0, 0, 0};          // unit quaternion (w, x, y, z), tool orientation
   float vel[3] = {0, 0, 0};              // m/s, tip velocity
-  float force[3] = {0, 0, 0};            // N, force sent to the device
+  float force[3] = {0, 0, 0};            // N, tissue force on the instrument tip (World::instrument_force;
+                                         // not the handle force sent to the device)
   float jaw = 0.0f;                      // rad, jaw opening angle (0 = closed)
-  std::uint16_t buttons = 0;             // bit mask of device buttons / pedals
+  std::uint16_t buttons = 0;             // InstrumentButton bits (trocar/instrument_buttons.h)
   std::uint8_t instrument = 0;           // 0..kMaxInstruments-1, index into the session's tools
   std::uint8_t pad = 0;
 };

@@ -24,7 +24,7 @@ struct HapticStats {
   double period_p999 = 0.0;         // s
   double period_max = 0.0;          // s
   double missed_fraction = 0.0;     // missed / ticks
-  double max_force_sent = 0.0;      // N, largest |force| written to the device
+  double max_force_sent = 0.0;      // N, largest |force| written to the device (handle force, lever included)
   double device_max_force = 0.0;    // N, the device's limit
   std::uint64_t clamped = 0;        // ticks whose force was clamped to the limit
   std::uint64_t models_seen = 0;    // distinct physics models the ticks used
