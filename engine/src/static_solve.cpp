@@ -12,12 +12,12 @@
 #include "trocar/static_solve.h"
 
 #include <cmath>
-#include <cstdio>
 #include <vector>
 
 #include <Eigen/SparseCholesky>
 
 #include "system_assembly.h"
+#include "trocar/diagnostics.h"
 
 namespace trocar {
 
@@ -137,7 +137,7 @@ StaticSolveReport solve_static(const TissueModel& model, TissueState& state,
       if (!improved) eval(state.pos);  // restore `force` at the current point for the retry
     }
     if (settings.verbose)
-      std::fprintf(stderr, "solve_static: iteration %d relative residual %.3e\n", it, r / scale);
+      log_format(LogLevel::kDebug, "solve_static: iteration %d relative residual %.3e", it, r / scale);
     if (!improved) {
       rep.iterations = it + 1;
       break;

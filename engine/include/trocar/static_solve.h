@@ -11,7 +11,7 @@ struct StaticSolveSettings {
   int max_iterations = 100;
   double relative_tolerance = 1e-10;  // |free-node force residual| / max(|applied load|, scale)
   LinearSolver linear_solver = LinearSolver::kSparseCholesky;
-  bool verbose = false;
+  bool verbose = false;               // each iteration to the log handler (trocar/diagnostics.h, kDebug)
 };
 
 struct StaticSolveReport {

@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <cstring>
 
+#include "trocar/diagnostics.h"
+
 namespace trocar::haptics {
 namespace {
 
@@ -29,7 +31,7 @@ void emit(const LoopOptions& o, const char* message) {
   if (o.log) {
     o.log(o.log_user, message);
   } else {
-    std::fprintf(stderr, "%s\n", message);
+    log_message(LogLevel::kInfo, message);  // default: the line on stderr
   }
 }
 

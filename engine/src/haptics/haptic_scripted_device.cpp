@@ -2,9 +2,10 @@
 #include "trocar/haptics/scripted_device.h"
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
 #include <utility>
+
+#include "trocar/diagnostics.h"
 
 namespace trocar::haptics {
 namespace {
@@ -86,7 +87,8 @@ Result<void> validate_keyframes(const std::vector<Keyframe>& keys, const std::st
 }
 
 DeviceInput sample_keyframes(const std::vector<Keyframe>& keys, double t) {
-  assert(!keys.empty());
+  // harmless answer for the programmer error: a device at rest at the origin
+  if (!TROCAR_ASSERT(!keys.empty(), "sample_keyframes: no keyframes")) return at_key(Keyframe{}, t);
   if (keys.size() == 1 || t < keys.front().t) return at_key(keys.front(), t);
   if (t > keys.back().t) return at_key(keys.back(), t);
   return sample_segment(keys, find_segment(keys, t, 0), t);
@@ -94,7 +96,13 @@ DeviceInput sample_keyframes(const std::vector<Keyframe>& keys, double t) {
 
 ScriptedDevice::ScriptedDevice(std::vector<Keyframe> keys, std::string name, DeviceLimits limits)
     : keys_(std::move(keys)), name_(std::move(name)), limits_(limits) {
-  assert(validate_keyframes(keys_, name_).ok());
+  const Result<void> ok = validate_keyframes(keys_, name_);
+  if (!ok.ok()) {
+    const std::string msg = "ScriptedDevice: " + ok.error().message();
+    ::trocar::detail::report_assert("validate_keyframes(keys).ok()", __FILE__, __LINE__, msg.c_str());
+    // harmless: without keys the device reads at rest at the origin (read() never indexes empty keys)
+    if (keys_.empty()) keys_.push_back(Keyframe{});
+  }
 }
 
 Result<ScriptedDevice> ScriptedDevice::from_csv(const std::string& path, DeviceLimits limits) {

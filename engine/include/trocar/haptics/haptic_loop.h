@@ -36,7 +36,8 @@ struct TickRecord {
 };
 /// Called on the haptic thread after every tick; must not block or allocate.
 using TickObserver = void (*)(void* user, const TickRecord& record);
-/// Log sink for the loop's few messages (start, priority, end); nullptr prints to stderr.
+/// Log sink for the loop's few messages (start, priority, end); nullptr sends them to the log
+/// handler (trocar/diagnostics.h, LogLevel::kInfo; by default stderr).
 using LogFn = void (*)(void* user, const char* message);
 
 struct LoopOptions {
