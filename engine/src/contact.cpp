@@ -59,6 +59,31 @@ void NodeTree::query(const Vec3& lo, const Vec3& hi, std::vector<std::int32_t>& 
   tree_.collideTVNoStackAlloc(tree_.m_root, box, stack_, collect);
 }
 
+// WorldState::broadphase_boxes holds the boxes as float: exact for the single-precision Bullet build
+static_assert(sizeof(btScalar) == sizeof(float), "Trocar uses Bullet's single-precision build");
+
+void NodeTree::get_leaf_boxes(float* out) const {
+  for (std::size_t i = 0; i < leaves_.size(); ++i) {
+    const btVector3& lo = leaves_[i]->volume.Mins();
+    const btVector3& hi = leaves_[i]->volume.Maxs();
+    float* b = out + 6 * i;
+    b[0] = lo.x();
+    b[1] = lo.y();
+    b[2] = lo.z();
+    b[3] = hi.x();
+    b[4] = hi.y();
+    b[5] = hi.z();
+  }
+}
+
+void NodeTree::set_leaf_boxes(const float* boxes) {
+  for (std::size_t i = 0; i < leaves_.size(); ++i) {
+    const float* b = boxes + 6 * i;
+    btDbvtVolume box = btDbvtVolume::FromMM(btVector3(b[0], b[1], b[2]), btVector3(b[3], b[4], b[5]));
+    tree_.update(leaves_[i], box);
+  }
+}
+
 }  // namespace trocar::detail
 
 namespace trocar {

@@ -3,13 +3,15 @@
 
 #include <algorithm>
 #include <atomic>
-#include <cassert>
+#include <cinttypes>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <set>
 #include <utility>
 
+#include "trocar/diagnostics.h"
 #include "world_impl.h"
 
 namespace trocar {
@@ -49,7 +51,107 @@ const std::string& empty_string() {
   return s;
 }
 
+void fnv(std::uint64_t& h, const void* data, std::size_t n) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < n; ++i) {
+    h ^= p[i];
+    h *= 1099511628211ull;
+  }
+}
+template <typename T>
+void fnv_value(std::uint64_t& h, const T& v) {
+  fnv(h, &v, sizeof(T));
+}
+void fnv_string(std::uint64_t& h, const std::string& v) {
+  fnv_value(h, v.size());
+  fnv(h, v.data(), v.size());
+}
+
+// what save/restore depend on: counts, names, kinds and topology (not parameters)
+std::uint64_t compute_layout(const World::Impl& w) {
+  std::uint64_t h = 1469598103934665603ull;
+  fnv_string(h, "trocar world layout 1");
+  fnv_value(h, w.tissues.size());
+  for (const detail::TissueRuntime& t : w.tissues) {
+    const TissueModel& m = t.model;
+    fnv_string(h, m.name);
+    fnv_value(h, m.node_rest_pos.size());
+    fnv_value(h, m.spring_nodes.size());
+    fnv_value(h, m.surface_triangles.size());
+    fnv_value(h, m.tetrahedra.size());
+    fnv_value(h, t.sample_pos.size());
+    fnv_value(h, t.tree->leaf_count());
+    fnv(h, m.node_kind.data(), m.node_kind.size() * sizeof(NodeKind));
+    fnv(h, m.spring_nodes.data(), m.spring_nodes.size() * sizeof(SpringEnds));
+    fnv(h, m.surface_triangles.data(), m.surface_triangles.size() * sizeof(Triangle));
+  }
+  fnv_value(h, w.instruments.size());
+  for (const detail::InstrumentRuntime& inst : w.instruments) {
+    fnv_string(h, inst.def.name);
+    fnv_value(h, inst.def.kind);
+  }
+  fnv_value(h, w.inter.size());
+  return h == 0 ? 1 : h;
+}
+
+const char* id_problem(std::uint32_t index1, std::uint32_t world, std::uint32_t serial) {
+  if (index1 == 0 && world == 0) return "the null id";
+  if (world != serial) return "from another (or a destroyed) world";
+  return "index out of range";
+}
+
+void report_bad_id(const char* call, const char* kind, std::uint32_t index1, std::uint32_t world,
+                   std::uint32_t serial, std::size_t count) {
+  char msg[256];
+  std::snprintf(msg, sizeof msg, "World::%s: invalid %s {index1 %" PRIu32 ", world %" PRIu32 "}: %s (world %" PRIu32
+                ", %zu objects); the call has no effect or returns a harmless value",
+                call, kind, index1, world, id_problem(index1, world, serial), serial, count);
+  detail::report_assert("is_valid(id)", __FILE__, __LINE__, msg);
+}
+
 }  // namespace
+
+// ---- misuse checks ----
+
+std::int32_t World::Impl::checked(TissueId id, const char* call) const {
+  const std::int32_t i = index(id);
+  if (i < 0) {
+    warn_invalid_id.fetch_add(1, std::memory_order_relaxed);
+    report_bad_id(call, "TissueId", id.index1, id.world, serial, tissues.size());
+  }
+  return i;
+}
+std::int32_t World::Impl::checked(InstrumentId id, const char* call) const {
+  const std::int32_t i = index(id);
+  if (i < 0) {
+    warn_invalid_id.fetch_add(1, std::memory_order_relaxed);
+    report_bad_id(call, "InstrumentId", id.index1, id.world, serial, instruments.size());
+  }
+  return i;
+}
+std::int32_t World::Impl::checked(RegionId id, const char* call) const {
+  const std::int32_t i = index(id);
+  if (i < 0) {
+    warn_invalid_id.fetch_add(1, std::memory_order_relaxed);
+    report_bad_id(call, "RegionId", id.index1, id.world, serial, regions.size());
+  }
+  return i;
+}
+bool World::Impl::checked_node(std::int32_t t, std::int32_t node, const char* call) const {
+  const std::int32_t n = tissues[static_cast<std::size_t>(t)].model.node_count();
+  if (node >= 0 && node < n) return true;
+  warn_node_out_of_range.fetch_add(1, std::memory_order_relaxed);
+  char msg[256];
+  std::snprintf(msg, sizeof msg, "World::%s: node %" PRId32 " out of range for tissue '%s' (%" PRId32
+                " nodes); the call has no effect", call, node, tissues[static_cast<std::size_t>(t)].model.name.c_str(), n);
+  detail::report_assert("0 <= node && node < node_count", __FILE__, __LINE__, msg);
+  return false;
+}
+void World::Impl::non_finite(const char* call) const {
+  if (warn_non_finite_input.fetch_add(1, std::memory_order_relaxed) == 0)
+    log_format(LogLevel::kWarning, "World::%s: non-finite input ignored (further ones are only counted "
+               "in World::warnings())", call);
+}
 
 World::World(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 World::World(World&&) noexcept = default;
@@ -247,6 +349,10 @@ Result<World> create_world(WorldDef def) {
     t.spring_over.assign(t.model.spring_nodes.size(), 0);
     t.spring_over_time.assign(t.model.spring_nodes.size(), 0.0f);
     t.node_strain.assign(on.size(), 0.0f);
+    t.kinematic_target.assign(on.size(), Vec3{});
+    t.has_target.assign(on.size(), 0);
+    t.target_nodes.reserve(static_cast<std::size_t>(
+        std::count(t.model.node_kind.begin(), t.model.node_kind.end(), NodeKind::kKinematic)));
   }
   for (const TissueAttachmentDef& ad : def.attachments) {
     const std::int32_t a = tissue_index(ad.tissue_a), b = tissue_index(ad.tissue_b);
@@ -338,6 +444,7 @@ Result<World> create_world(WorldDef def) {
   w->ev_guard.reserve(16);
   w->ev_force.reserve(16);
   w->def = std::move(def);
+  w->layout = compute_layout(*w);
   return World(std::move(w));
 }
 
@@ -364,31 +471,57 @@ bool World::is_valid(RegionId id) const { return impl_->index(id) >= 0; }
 int World::tissue_count() const { return static_cast<int>(impl_->tissues.size()); }
 int World::instrument_count() const { return static_cast<int>(impl_->instruments.size()); }
 int World::region_count() const { return static_cast<int>(impl_->regions.size()); }
-TissueId World::tissue_at(int i) const { return i >= 0 && i < tissue_count() ? impl_->tissue_id(i) : TissueId{}; }
+namespace {
+bool index_ok(const World::Impl& w, int i, int count, const char* call) {
+  if (i >= 0 && i < count) return true;
+  w.warn_invalid_id.fetch_add(1, std::memory_order_relaxed);
+  char msg[160];
+  std::snprintf(msg, sizeof msg, "World::%s: index %d out of range (%d objects); returns the null id", call, i, count);
+  detail::report_assert("0 <= index && index < count", __FILE__, __LINE__, msg);
+  return false;
+}
+}  // namespace
+
+TissueId World::tissue_at(int i) const {
+  return index_ok(*impl_, i, tissue_count(), "tissue_at") ? impl_->tissue_id(i) : TissueId{};
+}
 InstrumentId World::instrument_at(int i) const {
-  return i >= 0 && i < instrument_count() ? impl_->instrument_id(i) : InstrumentId{};
+  return index_ok(*impl_, i, instrument_count(), "instrument_at") ? impl_->instrument_id(i) : InstrumentId{};
 }
 RegionId World::region_at(int i) const {
-  return i >= 0 && i < region_count() ? RegionId{static_cast<std::uint32_t>(i) + 1u, impl_->serial} : RegionId{};
+  return index_ok(*impl_, i, region_count(), "region_at") ? RegionId{static_cast<std::uint32_t>(i) + 1u, impl_->serial}
+                                                           : RegionId{};
 }
 const std::string& World::name(TissueId id) const {
-  const std::int32_t i = impl_->index(id);
+  const std::int32_t i = impl_->checked(id, "name");
   return i >= 0 ? impl_->tissues[static_cast<std::size_t>(i)].model.name : empty_string();
 }
 const std::string& World::name(InstrumentId id) const {
-  const std::int32_t i = impl_->index(id);
+  const std::int32_t i = impl_->checked(id, "name");
   return i >= 0 ? impl_->instruments[static_cast<std::size_t>(i)].def.name : empty_string();
 }
 const std::string& World::name(RegionId id) const {
-  const std::int32_t i = impl_->index(id);
+  const std::int32_t i = impl_->checked(id, "name");
   return i >= 0 ? impl_->regions[static_cast<std::size_t>(i)].def.name : empty_string();
+}
+WorldWarnings World::warnings() const {
+  WorldWarnings out;
+  out.invalid_id = impl_->warn_invalid_id.load(std::memory_order_relaxed);
+  out.node_out_of_range = impl_->warn_node_out_of_range.load(std::memory_order_relaxed);
+  out.not_kinematic = impl_->warn_not_kinematic.load(std::memory_order_relaxed);
+  out.non_finite_input = impl_->warn_non_finite_input.load(std::memory_order_relaxed);
+  return out;
 }
 
 // ---- input ----
 
 void World::set_instrument_input(InstrumentId id, const InstrumentInput& input) {
-  const std::int32_t i = impl_->index(id);
-  if (i < 0 || !finite3(input.handle_offset) || !std::isfinite(input.roll)) return;
+  const std::int32_t i = impl_->checked(id, "set_instrument_input");
+  if (i < 0) return;
+  if (!finite3(input.handle_offset) || !std::isfinite(input.roll)) {
+    impl_->non_finite("set_instrument_input");
+    return;
+  }
   InstrumentInput& kept = impl_->instruments[static_cast<std::size_t>(i)].input;
   kept = input;
   // the velocity is informational, but it reaches the haptic model: never keep a non-finite one
@@ -396,14 +529,14 @@ void World::set_instrument_input(InstrumentId id, const InstrumentInput& input) 
 }
 const InstrumentInput& World::instrument_input(InstrumentId id) const {
   static const InstrumentInput none;
-  const std::int32_t i = impl_->index(id);
+  const std::int32_t i = impl_->checked(id, "instrument_input");
   return i >= 0 ? impl_->instruments[static_cast<std::size_t>(i)].input : none;
 }
 InstrumentInput World::input_for_tip(InstrumentId id, const Vec3& tip, double roll, bool jaw_closed) const {
   InstrumentInput in;
   in.roll = roll;
   in.jaw_closed = jaw_closed;
-  const std::int32_t i = impl_->index(id);
+  const std::int32_t i = impl_->checked(id, "input_for_tip");
   if (i < 0) return in;
   const InstrumentDef& d = impl_->instruments[static_cast<std::size_t>(i)].def;
   Vec3 dir = tip - d.port;
@@ -412,6 +545,53 @@ InstrumentInput World::input_for_tip(InstrumentId id, const Vec3& tip, double ro
   const Vec3 handle = tip - (d.shaft_length + d.jaw_length) * axis;
   in.handle_offset = (handle - d.port) / d.motion_scale;
   return in;
+}
+
+// ---- host inputs on tissue nodes ----
+
+void World::set_external_force(TissueId id, std::int32_t node, const Vec3& force_N) {
+  const std::int32_t t = impl_->checked(id, "set_external_force");
+  if (t < 0 || !impl_->checked_node(t, node, "set_external_force")) return;
+  if (!finite3(force_N)) {
+    impl_->non_finite("set_external_force");
+    return;
+  }
+  impl_->tissues[static_cast<std::size_t>(t)].state.external_force[static_cast<std::size_t>(node)] = force_N;
+}
+void World::clear_external_forces(TissueId id) {
+  const std::int32_t t = impl_->checked(id, "clear_external_forces");
+  if (t < 0) return;
+  std::vector<Vec3>& f = impl_->tissues[static_cast<std::size_t>(t)].state.external_force;
+  std::fill(f.begin(), f.end(), Vec3{});
+}
+Vec3 World::external_force(TissueId id, std::int32_t node) const {
+  const std::int32_t t = impl_->checked(id, "external_force");
+  if (t < 0 || !impl_->checked_node(t, node, "external_force")) return {};
+  return impl_->tissues[static_cast<std::size_t>(t)].state.external_force[static_cast<std::size_t>(node)];
+}
+void World::set_kinematic_target(TissueId id, std::int32_t node, const Vec3& position_m) {
+  const std::int32_t t = impl_->checked(id, "set_kinematic_target");
+  if (t < 0 || !impl_->checked_node(t, node, "set_kinematic_target")) return;
+  detail::TissueRuntime& tr = impl_->tissues[static_cast<std::size_t>(t)];
+  const auto n = static_cast<std::size_t>(node);
+  if (tr.model.node_kind[n] != NodeKind::kKinematic) {
+    impl_->warn_not_kinematic.fetch_add(1, std::memory_order_relaxed);
+    char msg[200];
+    std::snprintf(msg, sizeof msg, "World::set_kinematic_target: node %" PRId32 " of tissue '%s' is %s, not "
+                  "kinematic; the call has no effect", node, tr.model.name.c_str(),
+                  tr.model.node_kind[n] == NodeKind::kPinned ? "pinned" : "free");
+    detail::report_assert("node_kind == NodeKind::kKinematic", __FILE__, __LINE__, msg);
+    return;
+  }
+  if (!finite3(position_m)) {
+    impl_->non_finite("set_kinematic_target");
+    return;
+  }
+  tr.kinematic_target[n] = position_m;
+  if (tr.has_target[n] == 0) {
+    tr.has_target[n] = 1;
+    tr.target_nodes.push_back(node);  // reserved to the kinematic node count: no allocation
+  }
 }
 
 // ---- events and state ----
@@ -423,21 +603,11 @@ StepEvents World::events() const {
 }
 EventCounts World::event_counts() const { return impl_->counts; }
 EventCounts World::event_counts(InstrumentId id) const {
-  const std::int32_t i = impl_->index(id);
+  const std::int32_t i = impl_->checked(id, "event_counts");
   return i >= 0 ? impl_->instruments[static_cast<std::size_t>(i)].counts : EventCounts{};
 }
 double World::time() const { return impl_->time; }
 std::uint64_t World::step_count() const { return impl_->step_count; }
-
-namespace {
-void fnv(std::uint64_t& h, const void* data, std::size_t n) {
-  const auto* p = static_cast<const unsigned char*>(data);
-  for (std::size_t i = 0; i < n; ++i) {
-    h ^= p[i];
-    h *= 1099511628211ull;
-  }
-}
-}  // namespace
 
 std::uint64_t World::state_hash() const {
   std::uint64_t h = 1469598103934665603ull;
@@ -458,48 +628,54 @@ std::uint64_t World::state_hash() const {
 }
 
 const TissueModel& World::tissue_model(TissueId id) const {
-  const std::int32_t i = impl_->index(id);
-  assert(i >= 0 && "tissue_model: invalid TissueId");
-  return impl_->tissues[static_cast<std::size_t>(std::max(i, 0))].model;
+  static const TissueModel empty_model;
+  const std::int32_t i = impl_->checked(id, "tissue_model");
+  return i >= 0 ? impl_->tissues[static_cast<std::size_t>(i)].model : empty_model;
 }
 const TissueState& World::tissue_state(TissueId id) const {
-  const std::int32_t i = impl_->index(id);
-  assert(i >= 0 && "tissue_state: invalid TissueId");
-  return impl_->tissues[static_cast<std::size_t>(std::max(i, 0))].state;
+  static const TissueState empty_state;
+  const std::int32_t i = impl_->checked(id, "tissue_state");
+  return i >= 0 ? impl_->tissues[static_cast<std::size_t>(i)].state : empty_state;
 }
 double World::max_strain(TissueId id) const {
-  const std::int32_t i = impl_->index(id);
+  const std::int32_t i = impl_->checked(id, "max_strain");
   return i >= 0 ? impl_->tissues[static_cast<std::size_t>(i)].max_strain : 0.0;
 }
 
 // ---- instruments ----
 
 InstrumentPose World::instrument_pose(InstrumentId id) const {
-  const std::int32_t i = impl_->index(id);
+  const std::int32_t i = impl_->checked(id, "instrument_pose");
   return i >= 0 ? impl_->instruments[static_cast<std::size_t>(i)].pose : InstrumentPose{};
 }
-Vec3 World::instrument_tip(InstrumentId id) const { return instrument_pose(id).tip; }
+Vec3 World::instrument_tip(InstrumentId id) const {
+  const std::int32_t i = impl_->checked(id, "instrument_tip");
+  return i >= 0 ? impl_->instruments[static_cast<std::size_t>(i)].pose.tip : Vec3{};
+}
 Vec3 World::instrument_force(InstrumentId id) const {
-  const std::int32_t i = impl_->index(id);
+  const std::int32_t i = impl_->checked(id, "instrument_force");
   return i >= 0 ? impl_->instruments[static_cast<std::size_t>(i)].force : Vec3{};
 }
 LocalForceModel World::force_model(InstrumentId id) const {
-  const std::int32_t i = impl_->index(id);
+  const std::int32_t i = impl_->checked(id, "force_model");
   return i >= 0 ? impl_->instruments[static_cast<std::size_t>(i)].force_model : LocalForceModel{};
 }
 std::span<const GraspedNode> World::grasped_nodes(InstrumentId id) const {
-  const std::int32_t i = impl_->index(id);
+  const std::int32_t i = impl_->checked(id, "grasped_nodes");
   if (i < 0) return {};
   const auto& v = impl_->instruments[static_cast<std::size_t>(i)].grasped_public;
   return {v.data(), v.size()};
 }
-int World::grasped_count(InstrumentId id) const { return static_cast<int>(grasped_nodes(id).size()); }
+int World::grasped_count(InstrumentId id) const {
+  const std::int32_t i = impl_->checked(id, "grasped_count");
+  return i >= 0 ? static_cast<int>(impl_->instruments[static_cast<std::size_t>(i)].grasped_public.size()) : 0;
+}
 int World::contact_count(InstrumentId id) const {
-  const std::int32_t i = impl_->index(id);
+  const std::int32_t i = impl_->checked(id, "contact_count");
   return i >= 0 ? impl_->instruments[static_cast<std::size_t>(i)].contact_count : 0;
 }
 bool World::in_contact(InstrumentId id, TissueId tissue) const {
-  const std::int32_t i = impl_->index(id), t = impl_->index(tissue);
+  const std::int32_t i = impl_->checked(id, "in_contact"), t = impl_->checked(tissue, "in_contact");
   if (i < 0 || t < 0) return false;
   return impl_->instruments[static_cast<std::size_t>(i)].contact_per_tissue[static_cast<std::size_t>(t)] > 0;
 }
@@ -507,30 +683,29 @@ bool World::in_contact(InstrumentId id, TissueId tissue) const {
 // ---- regions ----
 
 TissueId World::region_tissue(RegionId id) const {
-  const std::int32_t i = impl_->index(id);
+  const std::int32_t i = impl_->checked(id, "region_tissue");
   if (i < 0) return {};
   const std::int32_t t = impl_->regions[static_cast<std::size_t>(i)].tissue;
   return t >= 0 ? impl_->tissue_id(t) : TissueId{};
 }
 std::span<const std::int32_t> World::region_nodes(RegionId id) const {
-  const std::int32_t i = impl_->index(id);
+  const std::int32_t i = impl_->checked(id, "region_nodes");
   if (i < 0) return {};
   const auto& v = impl_->regions[static_cast<std::size_t>(i)].nodes;
   return {v.data(), v.size()};
 }
 void World::region_node_positions(RegionId id, std::vector<Vec3>& out) const {
   out.clear();
-  const std::int32_t i = impl_->index(id);
+  const std::int32_t i = impl_->checked(id, "region_node_positions");
   if (i < 0) return;
   const detail::RegionRuntime& r = impl_->regions[static_cast<std::size_t>(i)];
   if (r.tissue < 0) return;
   const TissueState& s = impl_->tissues[static_cast<std::size_t>(r.tissue)].state;
   for (std::int32_t n : r.nodes) out.push_back(s.pos[static_cast<std::size_t>(n)]);
 }
-double World::distance_to_region(const Vec3& p, RegionId id) const {
-  const std::int32_t i = impl_->index(id);
-  if (i < 0) return std::numeric_limits<double>::infinity();
-  const detail::RegionRuntime& r = impl_->regions[static_cast<std::size_t>(i)];
+namespace {
+double region_distance(const World::Impl& w, const Vec3& p, std::int32_t i) {
+  const detail::RegionRuntime& r = w.regions[static_cast<std::size_t>(i)];
   switch (r.def.shape) {
     case RegionShape::kBox: {
       Vec3 d;
@@ -540,7 +715,7 @@ double World::distance_to_region(const Vec3& p, RegionId id) const {
     case RegionShape::kSphere:
       return std::max(0.0, norm(p - r.def.center) - r.def.radius);
     case RegionShape::kNodes: {
-      const TissueState& s = impl_->tissues[static_cast<std::size_t>(r.tissue)].state;
+      const TissueState& s = w.tissues[static_cast<std::size_t>(r.tissue)].state;
       double best = std::numeric_limits<double>::infinity();
       for (std::int32_t n : r.nodes) best = std::min(best, norm(p - s.pos[static_cast<std::size_t>(n)]));
       return best;
@@ -548,19 +723,28 @@ double World::distance_to_region(const Vec3& p, RegionId id) const {
   }
   return std::numeric_limits<double>::infinity();
 }
+}  // namespace
+
+double World::distance_to_region(const Vec3& p, RegionId id) const {
+  const std::int32_t i = impl_->checked(id, "distance_to_region");
+  return i >= 0 ? region_distance(*impl_, p, i) : std::numeric_limits<double>::infinity();
+}
 double World::tip_distance_to_region(InstrumentId instrument, RegionId region) const {
-  if (!is_valid(instrument)) return std::numeric_limits<double>::infinity();
-  return distance_to_region(instrument_tip(instrument), region);
+  const std::int32_t ii = impl_->checked(instrument, "tip_distance_to_region");
+  const std::int32_t ri = impl_->checked(region, "tip_distance_to_region");
+  if (ii < 0 || ri < 0) return std::numeric_limits<double>::infinity();
+  return region_distance(*impl_, impl_->instruments[static_cast<std::size_t>(ii)].pose.tip, ri);
 }
 bool World::tip_in_region(InstrumentId instrument, RegionId region) const {
-  const std::int32_t i = impl_->index(region);
-  if (i < 0 || !is_valid(instrument)) return false;
-  const detail::RegionRuntime& r = impl_->regions[static_cast<std::size_t>(i)];
-  const double d = tip_distance_to_region(instrument, region);
+  const std::int32_t ii = impl_->checked(instrument, "tip_in_region");
+  const std::int32_t ri = impl_->checked(region, "tip_in_region");
+  if (ii < 0 || ri < 0) return false;
+  const detail::RegionRuntime& r = impl_->regions[static_cast<std::size_t>(ri)];
+  const double d = region_distance(*impl_, impl_->instruments[static_cast<std::size_t>(ii)].pose.tip, ri);
   return r.def.shape == RegionShape::kNodes ? d <= r.def.tip_tolerance : d <= 0.0;
 }
 double World::max_strain(RegionId id) const {
-  const std::int32_t i = impl_->index(id);
+  const std::int32_t i = impl_->checked(id, "max_strain");
   if (i < 0) return 0.0;
   const detail::RegionRuntime& r = impl_->regions[static_cast<std::size_t>(i)];
   if (r.tissue < 0) return 0.0;
@@ -570,7 +754,7 @@ double World::max_strain(RegionId id) const {
   return m;
 }
 double World::region_exposed_fraction(RegionId id) const {
-  const std::int32_t i = impl_->index(id);
+  const std::int32_t i = impl_->checked(id, "region_exposed_fraction");
   if (i < 0) return 0.0;
   const detail::RegionRuntime& r = impl_->regions[static_cast<std::size_t>(i)];
   if (r.tissue < 0 || r.nodes.empty()) return 0.0;

@@ -5,6 +5,7 @@
 
 #include <BulletCollision/BroadphaseCollision/btDbvt.h>
 
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -53,6 +54,14 @@ class NodeTree {
   /// Calls out.push_back(sample) for every sample whose sphere box overlaps [lo, hi]. No allocation
   /// once `out` and the internal stack have grown.
   void query(const Vec3& lo, const Vec3& hi, std::vector<std::int32_t>& out);
+  /// Number of leaves (samples); 0 before build().
+  std::size_t leaf_count() const { return leaves_.size(); }
+  /// The leaves' current (fattened) boxes, 6 floats each (min x, y, z, max x, y, z), into `out`
+  /// (6 * leaf_count() entries). Which samples query() reports depends on these boxes, not on the
+  /// tree's shape, so saving and setting them reproduces every later query exactly.
+  void get_leaf_boxes(float* out) const;
+  /// Sets every leaf's box (re-inserts each leaf; no allocation: btDbvt recycles its nodes).
+  void set_leaf_boxes(const float* boxes);
 
  private:
   btDbvt tree_;
@@ -109,6 +118,12 @@ struct TissueRuntime {
   double tear_duration = 0.0;               // s, see TissueDef::tear_duration
   std::vector<float> node_strain;           // (nnode) max |strain| of incident springs
   double max_strain = 0.0;
+  // host inputs (World::set_kinematic_target); external forces live in state.external_force
+  std::vector<Vec3> kinematic_target;       // (nnode) m, valid where has_target
+  std::vector<std::uint8_t> has_target;     // (nnode)
+  std::vector<std::int32_t> target_nodes;   // nodes with a target, in the order first set
+                                            // (reserved to the model's kinematic node count)
+  std::uint32_t step_flags = 0;             // scratch: OR of this tissue's flags in the current step
 };
 
 struct GraspSpring {
@@ -153,6 +168,7 @@ namespace trocar {
 
 struct World::Impl {
   std::uint32_t serial = 0;
+  std::uint64_t layout = 0;  // layout_signature(): counts, names, kinds and topology
   WorldDef def;
   std::vector<detail::TissueRuntime> tissues;
   std::vector<detail::InterAttachment> inter;
@@ -182,6 +198,12 @@ struct World::Impl {
   std::vector<TissueGuardEvent> ev_guard;
   EventCounts counts;
 
+  // warning counters (World::warnings()); atomic because const queries count misuse too
+  mutable std::atomic<std::uint64_t> warn_invalid_id{0};
+  mutable std::atomic<std::uint64_t> warn_node_out_of_range{0};
+  mutable std::atomic<std::uint64_t> warn_not_kinematic{0};
+  mutable std::atomic<std::uint64_t> warn_non_finite_input{0};
+
   TissueId tissue_id(std::int32_t i) const { return {static_cast<std::uint32_t>(i) + 1u, serial}; }
   InstrumentId instrument_id(std::int32_t i) const {
     return {static_cast<std::uint32_t>(i) + 1u, serial};
@@ -200,6 +222,16 @@ struct World::Impl {
                ? static_cast<std::int32_t>(id.index1 - 1) : -1;
   }
 
+  /// Index of a valid id; for an invalid one counts the warning, reports the misuse of `call`
+  /// through the assert handler (trocar/diagnostics.h) and returns -1.
+  std::int32_t checked(TissueId id, const char* call) const;
+  std::int32_t checked(InstrumentId id, const char* call) const;
+  std::int32_t checked(RegionId id, const char* call) const;
+  /// True for 0 <= node < node count of tissue t; else counts, reports and returns false.
+  bool checked_node(std::int32_t t, std::int32_t node, const char* call) const;
+  /// Counts a non-finite host value; the first one of the world is also logged.
+  void non_finite(const char* call) const;
+
   // stages of step() (world_step.cpp, contact.cpp, grasp.cpp)
   void update_grasps_at_step_start();
   void build_substep_attachments(double h);
@@ -207,6 +239,8 @@ struct World::Impl {
   void cap_contact_stiffness(double h);
   void accumulate_instrument_forces();
   void update_strain_and_events(double dt);
+  void apply_kinematic_targets(double dt);   // velocities that reach the targets over the step
+  void snap_kinematic_targets();             // exact target positions after a kept step
 };
 
 }  // namespace trocar

@@ -129,6 +129,30 @@ void World::Impl::update_strain_and_events(double dt) {
   }
 }
 
+void World::Impl::apply_kinematic_targets(double dt) {
+  // a driven node moves in a straight line to its target over the step: the integrators advance
+  // kinematic nodes by their velocity through every (collision and tissue) sub-step
+  for (detail::TissueRuntime& t : tissues) {
+    t.step_flags = kStepOk;
+    for (const std::int32_t node : t.target_nodes) {
+      const auto n = static_cast<std::size_t>(node);
+      t.state.vel[n] = (t.kinematic_target[n] - t.state.pos[n]) / dt;
+    }
+  }
+}
+
+void World::Impl::snap_kinematic_targets() {
+  // the sum of the sub-steps' v*h misses the target by rounding; a rolled-back or frozen tissue
+  // stays where the guard left it (the node catches up in the next step)
+  for (detail::TissueRuntime& t : tissues) {
+    if (t.target_nodes.empty() || (t.step_flags & (kStepGuardRejected | kStepFrozen)) != 0) continue;
+    for (const std::int32_t node : t.target_nodes) {
+      const auto n = static_cast<std::size_t>(node);
+      t.state.pos[n] = t.kinematic_target[n];
+    }
+  }
+}
+
 WorldStepReport World::step(double dt) {
   Impl& w = *impl_;
   WorldStepReport report;
@@ -144,6 +168,9 @@ WorldStepReport World::step(double dt) {
     report.flags |= kStepBadInput;
     return report;
   }
+
+  // host-driven kinematic nodes head for their targets
+  w.apply_kinematic_targets(dt);
 
   // jaw transitions act on the pose at the start of the step
   w.update_grasps_at_step_start();
@@ -197,10 +224,12 @@ WorldStepReport World::step(double dt) {
       }
       if (r.flags != kStepOk && report.flags == kStepOk) report.first_bad_tissue = w.tissue_id(static_cast<std::int32_t>(ti));
       report.flags |= r.flags;
+      t.step_flags |= r.flags;
     }
     w.accumulate_instrument_forces();
   }
   for (detail::InstrumentRuntime& inst : w.instruments) inst.applied = inst.input;
+  w.snap_kinematic_targets();
 
   w.time += dt;
   ++w.step_count;

@@ -1,6 +1,7 @@
 // After warm-up, World::step() allocates nothing: a tool pressing and sliding on a block, and a
-// grasp held on a sheet. Global operator new is replaced in this executable; counting is switched
-// on only around the measured steps.
+// grasp held on a sheet; neither do host forces, saving into a filled WorldState and restoring it.
+// Global operator new is replaced in this executable; counting is switched on only around the
+// measured steps.
 #include <catch2/catch.hpp>
 
 #include "allocation_counter.h"
@@ -11,6 +12,7 @@
 #include <utility>
 
 #include "flap_scene.h"
+#include "trocar/world_state.h"
 #include "world_fixtures.h"
 
 using trocar::test::g_allocations;
@@ -47,6 +49,28 @@ TEST_CASE("world step after warm-up allocates nothing") {
   g_counting = false;
   CHECK(world.contact_count(tool) > 0);
   CHECK(g_allocations.load() == 0);
+
+  // host forces every step, a save into a filled state every step, and restores
+  const TissueId sheet = world.find_tissue("sheet");
+  WorldState state = world.save_state();
+  g_allocations = 0;
+  g_counting = true;
+  for (int i = 400; i < 500; ++i) {
+    for (std::int32_t n = 30; n < 50; ++n) world.set_external_force(sheet, n, Vec3{0.0, 0.0, -1e-4 * (i % 7)});
+    if (i % 25 == 0) world.clear_external_forces(sheet);
+    world.set_instrument_input(tool, input_at(i));
+    world.step(1e-3);
+    world.save_state(state);
+  }
+  REQUIRE(world.restore_state(state).ok());
+  for (int i = 500; i < 520; ++i) {
+    world.set_instrument_input(tool, input_at(i));
+    world.step(1e-3);
+  }
+  REQUIRE(world.restore_state(state).ok());
+  g_counting = false;
+  CHECK(world.contact_count(tool) > 0);
+  CHECK(g_allocations.load() == 0);
 }
 
 TEST_CASE("flap scene: retraction steps after warm-up allocate nothing") {
@@ -69,11 +93,17 @@ TEST_CASE("flap scene: retraction steps after warm-up allocate nothing") {
   drive(world.instrument_tip(g), 0.0, true, 50);
   drive(Vec3{0.0, 0.0, 0.035}, 0.05, true, 300);  // warm-up of the retraction
   REQUIRE(world.grasped_count(g) > 0);
+  WorldState state;
+  world.save_state(state);  // sizes every array
   g_allocations = 0;
   g_counting = true;
   drive(Vec3{0.0, 0.0, 0.035}, 0.05, true, 300);
+  world.save_state(state);  // mid-grasp, into the filled state
+  drive(Vec3{0.0, 0.0, 0.035}, 0.05, true, 10);
+  REQUIRE(world.restore_state(state).ok());
   g_counting = false;
   CHECK(g_allocations.load() == 0);
+  CHECK(world.grasped_count(g) > 0);
 }
 
 TEST_CASE("the world allocation counter itself works") {

@@ -58,6 +58,15 @@ struct GuardReport {
   bool frozen = false;
 };
 
+/// What a StepGuard carries from one step to the next (World::save_state keeps it). Everything else
+/// the guard holds is rebuilt: the rollback copy and the start-of-step forces at the start of every
+/// step, omega_max and the explicit limit from the model at construction, events are drained by
+/// the caller after every step.
+struct StepGuardState {
+  bool frozen = false;  // held at the last good state until reset()
+  int failures = 0;     // consecutive steps that failed every retry (freeze_after_failures freezes)
+};
+
 struct GuardEvent {
   double time = 0.0;            // s, simulated time of the step
   GuardAction action = GuardAction::kNone;
@@ -75,6 +84,14 @@ class StepGuard {
   bool frozen() const { return frozen_; }
   /// Unfreezes (after the host fixed the cause, e.g. released a grasp).
   void reset() { frozen_ = false; failures_ = 0; }
+  /// The carried state (for snapshots).
+  StepGuardState state() const { return {frozen_, failures_}; }
+  /// Sets the carried state and drops undrained events (they belong to steps of another timeline).
+  void set_state(const StepGuardState& s) {
+    frozen_ = s.frozen;
+    failures_ = s.failures < 0 ? 0 : s.failures;
+    events_.clear();
+  }
   /// Events since the last call to clear_events().
   const std::vector<GuardEvent>& events() const { return events_; }
   void clear_events() { events_.clear(); }

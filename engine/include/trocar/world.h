@@ -32,9 +32,25 @@
 //   WorldDef::max_tool_travel per sub-step; contacts are re-detected every sub-step, so a tool
 //   moving at trainee speeds (0.5 m/s) cannot skip over tissue.
 //
+// - Host inputs on tissues: external nodal forces (kept until changed) and kinematic node targets
+//   (the node moves to the target in a straight line over the next step); see set_external_force
+//   and set_kinematic_target.
+// - Snapshots: save_state() / restore_state() (trocar/world_state.h) capture everything that
+//   changes; stepping from a restored state reproduces the original run bit for bit.
+//
 // Threading: a World is used from one thread at a time. Queries are const and may run between
-// steps; nothing may be called during step(). Ids are plain values; a stale or foreign id fails
-// is_valid() and every query on it returns a neutral value (0, empty, false) instead of crashing.
+// steps; nothing may be called during step(). A moved-from World may only be destroyed or
+// assigned to.
+//
+// Ids and misuse: ids are plain values {index + 1, world serial}; a null, stale (from a destroyed
+// or re-created world) or foreign id fails is_valid(). Every call that takes an id (or a node
+// index, or an index into tissue_at()/instrument_at()/region_at()) checks it in every build type.
+// A bad one is a programmer error: the call has no effect or returns the harmless value documented
+// with it (a null id, an empty string, model, state or span, a zero vector, 0, false, +inf
+// distances), the misuse counts in warnings() and is reported through the assert handler
+// (trocar/diagnostics.h: by default logged, and fatal in debug builds of the engine). is_valid()
+// and find_*() are the checks and report nothing. Non-finite input values are ignored and counted
+// (the first one per world is logged), since they usually come from a device or script glitch.
 #pragma once
 
 #include <array>
@@ -54,6 +70,8 @@
 #include "trocar/vec3.h"
 
 namespace trocar {
+
+struct WorldState;  // trocar/world_state.h
 
 // ---------------------------------------------------------------------------------------------
 // ids: {index + 1, world serial}. The default value {0, 0} is null. The serial is unique per
@@ -286,6 +304,16 @@ struct EventCounts {
                 strain_over_limit = 0, force_over_threshold = 0, guard = 0;
 };
 
+/// Host calls the world ignored or answered with a harmless value, counted since create_world()
+/// (not part of WorldState: restore_state() does not rewind them). See "Ids and misuse" above.
+struct WorldWarnings {
+  std::uint64_t invalid_id = 0;         // null, stale or foreign id; index out of range in *_at()
+  std::uint64_t node_out_of_range = 0;  // node index outside the tissue
+  std::uint64_t not_kinematic = 0;      // set_kinematic_target on a free or pinned node
+  std::uint64_t non_finite_input = 0;   // NaN or Inf in an instrument input, force or target
+  std::uint64_t total() const { return invalid_id + node_out_of_range + not_kinematic + non_finite_input; }
+};
+
 struct WorldStepReport {
   std::uint32_t flags = kStepOk;     // OR of every tissue's StepFlags this step
   int substeps = 0;                  // collision sub-steps taken
@@ -314,21 +342,68 @@ class World {
   int tissue_count() const;
   int instrument_count() const;
   int region_count() const;
-  TissueId tissue_at(int index) const;          // 0 <= index < tissue_count(), else null
-  InstrumentId instrument_at(int index) const;
-  RegionId region_at(int index) const;
+  TissueId tissue_at(int index) const;          // 0 <= index < tissue_count(); else null (misuse)
+  InstrumentId instrument_at(int index) const;  // 0 <= index < instrument_count(); else null (misuse)
+  RegionId region_at(int index) const;          // 0 <= index < region_count(); else null (misuse)
   const std::string& name(TissueId id) const;   // empty string for invalid ids
   const std::string& name(InstrumentId id) const;
   const std::string& name(RegionId id) const;
+  /// Misuse counts (see "Ids and misuse" at the top).
+  WorldWarnings warnings() const;
 
   // input
-  /// Sets the device input used by the next step(s). Ignored for invalid ids.
+  /// Sets the device input used by the next step(s). Ignored for invalid ids and for a non-finite
+  /// handle offset or roll (a non-finite velocity is kept as zero).
   void set_instrument_input(InstrumentId id, const InstrumentInput& input);
+  /// The latest input (a default InstrumentInput for invalid ids).
   const InstrumentInput& instrument_input(InstrumentId id) const;
   /// Inverse kinematics: the input that puts the tip at `tip` (m, world) with the given roll and jaw
-  /// state. For scripted trajectories written in tip space.
+  /// state. For scripted trajectories written in tip space. Invalid id: zero offset with the roll
+  /// and jaw state given.
   InstrumentInput input_for_tip(InstrumentId id, const Vec3& tip, double roll = 0.0,
                                 bool jaw_closed = false) const;
+
+  // host inputs on tissue nodes (between steps; no allocation)
+  /// Sets the external force on one node (N, world axes), applied at every sub-step until changed
+  /// (it is TissueState::external_force). On a pinned or kinematic node it does not move the node,
+  /// it only adds to the reaction in TissueState::force. Invalid id or node out of range: no effect
+  /// (misuse); a non-finite force: no effect (counted).
+  void set_external_force(TissueId id, std::int32_t node, const Vec3& force_N);
+  /// Sets every external force of the tissue to zero. Invalid id: no effect (misuse).
+  void clear_external_forces(TissueId id);
+  /// The external force on a node, N (zero for an invalid id or node, which is misuse).
+  Vec3 external_force(TissueId id, std::int32_t node) const;
+  /// Drives a kinematic node (NodeKind::kKinematic) to `position_m` (m, world) over the next step:
+  /// at the start of step(dt) its velocity becomes (target - position) / dt and the integrators
+  /// advance it by that velocity through every sub-step, so it moves in a straight line at
+  /// constant speed (linear interpolation over the step, also across collision sub-steps) and
+  /// ends the step exactly on the target (the position is set to the target after the step to
+  /// remove rounding). Its velocity stays (target - start) / dt, the average over the step, which
+  /// is what damping and the step guard see. The target is kept: later steps without a new target
+  /// hold the node there at zero velocity. If the step guard rejects or freezes the tissue in that
+  /// step, the node stays where the guard left it and heads for the target in the next step.
+  /// For a path, set one target per step. Free or pinned node, invalid id or node out of range: no
+  /// effect (misuse); non-finite position: no effect (counted).
+  void set_kinematic_target(TissueId id, std::int32_t node, const Vec3& position_m);
+
+  // snapshots (trocar/world_state.h)
+  /// Everything that changes while the world runs (see world_state.h); between steps.
+  WorldState save_state() const;
+  /// The same into `out`, reusing its arrays: no allocation when `out` came from an earlier
+  /// save_state() of this world (or of one with the same layout) and no array had to grow.
+  void save_state(WorldState& out) const;
+  /// Puts the world into `state`. The state must come from a world with the same layout (tissue,
+  /// node, spring, sample and instrument counts, names, node kinds and topology: see
+  /// layout_signature()); parameters (stiffness, damping, settings) may differ, for what-if runs.
+  /// On an error nothing is changed; the message names the first mismatch. After a restore,
+  /// events() is empty and every query answers as it did when the state was saved; the next
+  /// step() with the same inputs reproduces the original next step bit for bit. No allocation
+  /// after the world's first steps unless more nodes are grasped than ever before.
+  Result<void> restore_state(const WorldState& state);
+  /// FNV-1a hash of the world's layout: tissue and instrument counts and names, per tissue the
+  /// node, spring, triangle, tetrahedron and contact-sample counts, node kinds, spring ends and
+  /// triangles, per instrument the kind; the attachment pair count. Never 0.
+  std::uint64_t layout_signature() const;
 
   // stepping
   /// Advances every tissue by dt (s, > 0) and updates contacts, grasps, events and the force models.
@@ -337,7 +412,8 @@ class World {
   /// This step's events (valid until the next step()).
   StepEvents events() const;
   EventCounts event_counts() const;
-  /// Totals for one instrument (strain_over_limit stays 0: strain belongs to tissues).
+  /// Totals for one instrument (strain_over_limit stays 0: strain belongs to tissues); zero for an
+  /// invalid id.
   EventCounts event_counts(InstrumentId id) const;
   double time() const;                // s
   std::uint64_t step_count() const;
@@ -346,12 +422,14 @@ class World {
   std::uint64_t state_hash() const;
 
   // tissue access
-  const TissueModel& tissue_model(TissueId id) const;   // asserts on invalid id
-  const TissueState& tissue_state(TissueId id) const;   // asserts on invalid id
+  /// The tissue's model; for an invalid id (misuse) a static empty model (no nodes).
+  const TissueModel& tissue_model(TissueId id) const;
+  /// The tissue's state; for an invalid id (misuse) a static empty state (no nodes, time 0).
+  const TissueState& tissue_state(TissueId id) const;
   /// Max engineering strain (l-L)/L over a tissue's springs (0 for invalid ids).
   double max_strain(TissueId id) const;
 
-  // instrument queries
+  // instrument queries (invalid ids: a default pose, zero vectors, an empty span, 0, false)
   InstrumentPose instrument_pose(InstrumentId id) const;
   Vec3 instrument_tip(InstrumentId id) const;
   /// Force on the instrument from contacts and grasps (N), after the last sub-step.
@@ -363,7 +441,7 @@ class World {
   int contact_count(InstrumentId id) const;
   bool in_contact(InstrumentId id, TissueId tissue) const;
 
-  // region queries
+  // region queries (invalid ids: null, empty, +inf distances, false, 0)
   TissueId region_tissue(RegionId id) const;             // null for a box/sphere without a tissue
   std::span<const std::int32_t> region_nodes(RegionId id) const;
   /// Current positions of the region's nodes, written into `out` (resized).
