@@ -14,6 +14,7 @@
 #include "trocar/haptics/device_factory.h"
 #include "trocar/haptics/scripted_device.h"
 #include "trocar/lua/effects.h"
+#include "trocar/session/path_perturbation.h"
 #include "session_haptics.h"
 #include "trocar/metrics/evaluate.h"
 #include "trocar/metrics/recorder.h"
@@ -91,14 +92,7 @@ Result<DeviceChoice> open_device(const Scenario& s, const std::string& spec_in, 
         if (!k.ok()) return k.error();
         keys = std::move(k.value());
       } else {
-        for (const TrajectoryKey& tk : t->keys) {
-          haptics::Keyframe k;
-          k.t = tk.t;
-          k.position = tk.tip;
-          k.jaw_angle = tk.jaw_closed ? 0.0 : kJawOpenAngle;
-          k.buttons = tk.jaw_closed ? kButtonJawClose : kButtonNone;
-          keys.push_back(k);
-        }
+        keys = trajectory_keyframes(*t);
       }
       if (auto v = haptics::validate_keyframes(keys, t->where.text() + " trajectory '" + name + "'"); !v.ok())
         return v.error();
