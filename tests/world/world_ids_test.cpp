@@ -112,7 +112,7 @@ void check_every_call_is_harmless(World& w, TissueId t, InstrumentId i, RegionId
   one("instrument_force");
   const LocalForceModel fm = w.force_model(i);
   CHECK(fm.f0 == Vec3{});
-  CHECK(fm.step == 0);
+  CHECK(fm.sequence == 0);
   one("force_model");
   CHECK(w.grasped_nodes(i).empty());
   one("grasped_nodes");

@@ -263,12 +263,12 @@ TEST_CASE("world state: host inputs and the guard's counters are part of the sta
     World w = test::make_world(def);
     std::uint64_t guard_events = 0;
     auto step_until_rejected = [&](World& x) {
-      for (int k = 0; k < 200 && x.event_counts().guard == guard_events; ++k) x.step(1e-3);
+      for (int k = 0; k < 200 && x.event_counts().tissue_guard == guard_events; ++k) x.step(1e-3);
     };
     step_until_rejected(w);
-    REQUIRE(w.event_counts().guard == 1);  // one failure: rejected, not yet frozen
-    REQUIRE(w.events().guard.size() == 1);
-    CHECK(w.events().guard[0].action == GuardAction::kRejected);
+    REQUIRE(w.event_counts().tissue_guard == 1);  // one failure: rejected, not yet frozen
+    REQUIRE(w.events().tissue_guard.size() == 1);
+    CHECK(w.events().tissue_guard[0].action == GuardAction::kRejected);
     const WorldState saved = w.save_state();
     CHECK(saved.tissues[0].guard.failures == 1);
     CHECK_FALSE(saved.tissues[0].guard.frozen);
@@ -276,14 +276,14 @@ TEST_CASE("world state: host inputs and the guard's counters are part of the sta
       std::vector<std::pair<std::uint64_t, std::uint64_t>> t;
       for (int k = 0; k < 100; ++k) {
         x.step(1e-3);
-        t.emplace_back(x.state_hash(), x.event_counts().guard);
+        t.emplace_back(x.state_hash(), x.event_counts().tissue_guard);
       }
       return t;
     };
     const auto a = trace(w);
     CHECK(w.save_state().tissues[0].guard.frozen);  // it froze on the way
     REQUIRE(w.restore_state(saved).ok());
-    CHECK(w.events().guard.empty());
+    CHECK(w.events().tissue_guard.empty());
     CHECK(trace(w) == a);
     World fresh = test::make_world(def);  // its guard is not built yet: restore builds it
     REQUIRE(fresh.restore_state(saved).ok());
