@@ -7,6 +7,7 @@
 #include "trocar/mesh_builders.h"
 #include "trocar/parameterize.h"
 #include "trocar/world.h"
+#include "trocar/world_state.h"
 #if EMBED_WITH_SCENARIOS
 #include "trocar/lua/scenario.h"
 #endif
