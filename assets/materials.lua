@@ -15,7 +15,7 @@ material "peritoneum" {
 }
 
 material "abdominal-wall" {
-  E = 10e3, nu = 0.25, density = 1000, thickness = 0, damping = 30, tear_strain = 0,
+  E = 10e3, nu = 0.25, density = 1000, thickness = 0, damping = 30, tear_strain = 0.5,
   description = "soft abdominal wall block under the peritoneum (a soft-tissue E of 10 kPa)",
 }
 

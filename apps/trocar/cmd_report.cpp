@@ -12,11 +12,25 @@
 #include "trocar/metrics/store.h"
 
 namespace trocar::app {
+
+/// `trocar report --validity SCENARIO ...`: set by cmd_report_validity.cpp when this build has the
+/// session layer (the cohorts are run through it); null otherwise.
+ReportValidityFn& report_validity() {
+  static ReportValidityFn fn = nullptr;
+  return fn;
+}
+
 namespace {
 
 constexpr const char* kUsage =
     "usage: trocar report [--db FILE] [--trainee NAME] [--session ID] [--format text|json|csv|html] [--out FILE]\n"
+    "       trocar report --validity SCENARIO.lua [--per-group N] [--seed S] [--attempts K] [--threads T]\n"
+    "                     [--format text|json|csv] [--out FILE] [--data DIR]\n"
     "\n"
+    "  --validity     run cohorts of scripted experts, intermediates and novices and report, per scored\n"
+    "                 metric and for the total, group means and spreads, effect size, AUC, overlap and\n"
+    "                 test-retest reliability (default 20 per group, 2 attempts; exit 1 when expert and\n"
+    "                 novice totals overlap or intermediates do not fall between)\n"
     "  --session ID   one session: outcome, score, step times, metrics against benchmarks, events\n"
     "  --trainee NAME one trainee: every session with its score over time (learning curve)\n"
     "                 (neither: the cohort, trainees side by side per scenario)\n"
@@ -26,6 +40,14 @@ constexpr const char* kUsage =
     "                 else ~/.local/share/trocar/sessions.db)";
 
 int run_report(const std::vector<std::string>& argv) {
+  for (const std::string& a : argv)
+    if (a == "--validity") {
+      if (!report_validity()) {
+        std::fprintf(stderr, "trocar report: --validity needs the session layer, and this build has none\n");
+        return kExitFailure;
+      }
+      return report_validity()(argv);
+    }
   Args args("report", {}, {"--db", "--trainee", "--session", "--format", "--out"});
   if (!args.parse(argv)) return usage_error("report", args.error());
   if (args.help()) {

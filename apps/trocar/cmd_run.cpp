@@ -66,7 +66,7 @@ void print_report(const trocar::session::SessionResult& r) {
 }
 
 int run_run(const std::vector<std::string>& argv) {
-  Args args("run", {"--headless", "--realtime", "--view"}, {"--device", "--trainee", "--db", "--data"});
+  Args args("run", {"--headless", "--realtime", "--view"}, {"--device", "--trainee", "--db", "--data", "--seed", "--attempt"});
   if (!args.parse(argv)) return usage_error("run", args.error());
   if (args.positional().size() != 1) return usage_error("run", "expected exactly one scenario file");
   const std::string path = args.positional()[0];
@@ -96,6 +96,17 @@ int run_run(const std::vector<std::string>& argv) {
   so.trainee = args.get_or("--trainee", "anonymous");
   so.db_path = args.get_or("--db", "");
   so.realtime = args.has("--realtime");
+  for (const char* option : {"--seed", "--attempt"}) {
+    const std::string flag = option;
+    const std::string v = args.get_or(flag, "");
+    if (v.empty()) continue;
+    char* end = nullptr;
+    const long long n = std::strtoll(v.c_str(), &end, 10);
+    if (*end != '\0' || n < 0 || n > 1000000000LL)
+      return usage_error("run", flag + " must be a whole number 0..1000000000, got '" + v + "'");
+    if (flag == "--seed") so.seed = n;
+    else so.attempt = static_cast<int>(n);
+  }
   so.print = [](const std::string& line) {
     std::printf("%s\n", line.c_str());
     std::fflush(stdout);
@@ -111,10 +122,14 @@ int run_run(const std::vector<std::string>& argv) {
 
 CommandRegistration reg{"run", "run a scored training session from a scenario",
                         "usage: trocar run SCENARIO.lua [--headless | --view] [--device SPEC] [--trainee NAME]\n"
-                        "                  [--db FILE] [--realtime] [--data DIR]\n\n"
+                        "                  [--db FILE] [--realtime] [--data DIR] [--seed N] [--attempt K]\n\n"
                         "  --device SPEC   scripted:NAME (a trajectory the scenario ships, e.g.\n"
                         "                  scripted:expert), scripted:FILE.csv, null, plugin:LIB.so\n"
                         "                  (default: the scenario's first trajectory)\n"
+                        "                  scripted:expert|intermediate|novice with --seed N: trainee N of\n"
+                        "                  a scripted population (docs/metrics.md, populations)\n"
+                        "  --seed N        population trainee (with scripted:expert|intermediate|novice)\n"
+                        "  --attempt K     that trainee's attempt K (default 0)\n"
                         "  --trainee NAME  stored with the session (default anonymous)\n"
                         "  --db FILE       session database (default $TROCAR_DB or\n"
                         "                  ~/.local/share/trocar/sessions.db); 'none' stores nothing\n"

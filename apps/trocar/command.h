@@ -31,6 +31,10 @@ struct CommandRegistration {
   }
 };
 
+/// `trocar report --validity` (cmd_report_validity.cpp, builds with the session layer).
+using ReportValidityFn = int (*)(const std::vector<std::string>& args);
+ReportValidityFn& report_validity();
+
 constexpr int kExitOk = 0;
 constexpr int kExitFailure = 1;
 constexpr int kExitUsage = 2;

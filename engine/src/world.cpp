@@ -706,6 +706,24 @@ bool World::in_contact(InstrumentId id, TissueId tissue) const {
   return impl_->instruments[static_cast<std::size_t>(i)].contact_per_tissue[static_cast<std::size_t>(t)] > 0;
 }
 
+double World::contact_depth(InstrumentId id, TissueId tissue) const {
+  const std::int32_t i = impl_->index(id), t = impl_->index(tissue);
+  double d = 0.0;
+  if (i < 0 || t < 0) return d;
+  const auto& tr = impl_->tissues[static_cast<std::size_t>(t)];
+  for (const detail::ContactRecord& c : impl_->contacts) {
+    if (c.instrument != i || c.tissue != t) continue;
+    // the overlap plus how far the touched node has been pushed from its rest position along the
+    // contact normal (away from the tool): the instrument's depth below the undeformed surface
+    const std::size_t n = static_cast<std::size_t>(c.node);
+    double pushed = 0.0;
+    if (n < tr.state.pos.size() && n < tr.model.node_rest_pos.size())
+      pushed = std::max(0.0, dot(tr.state.pos[n] - tr.model.node_rest_pos[n], c.normal));
+    d = std::max(d, c.depth + pushed);
+  }
+  return d;
+}
+
 // ---- regions ----
 
 TissueId World::region_tissue(RegionId id) const {

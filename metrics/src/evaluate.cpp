@@ -27,7 +27,16 @@ Result<ScoreResult> evaluate_session(Store& store, std::int64_t session) {
   for (const auto& m : *stored)
     if (m.source == "scenario") values.push_back(m);
 
-  const ScoreResult score = score_session(*rules, values, data->events, info->duration_s);
+  // progress of an unfinished session: the fraction of its steps completed
+  double progress = 1.0;
+  if (!data->steps.empty()) {
+    int done = 0;
+    for (const auto& st : data->steps) done += st.completed ? 1 : 0;
+    progress = static_cast<double>(done) / static_cast<double>(data->steps.size());
+  } else if (info->outcome != "completed") {
+    progress = 0.0;
+  }
+  const ScoreResult score = score_session(*rules, values, data->events, info->duration_s, info->outcome, progress);
   if (auto r = store.begin_transaction(); !r) return r.error();
   auto body = [&]() -> Result<void> {
     if (auto r = store.put_metrics(session, values); !r) return r;

@@ -48,7 +48,12 @@ std::vector<MetricValue> compute_metrics(const SessionData& data, const MetricSe
   for (int i = 0; i < data.instrument_count; ++i) {
     const auto s = instrument_samples(data.samples, i);
     const double L = path_length(s);
-    const double A = angular_path(s);
+    // angular path: the rotation of the recorded orientation (the device's: roll, wrist) plus,
+    // with a port, the swing of the shaft about it (the angle between successive port-to-tip
+    // directions), so a scripted or 3-DOF device that reports no rotation still has one
+    double A = angular_path(s);
+    for (const auto& port : m.ports)
+      if (port.instrument == i) A += shaft_swing(s, port.position);
     const double moves = static_cast<double>(movements(s, m).size());
     const double idle = idle_time(s, m);
     add(out, "path_length", i, L, "m");
@@ -56,7 +61,7 @@ std::vector<MetricValue> compute_metrics(const SessionData& data, const MetricSe
     add(out, "movements", i, moves, "count");
     add(out, "economy_of_motion", i, economy_of_motion(s, m), "1");
     add(out, "idle_time", i, idle, "s");
-    add(out, "mean_speed", i, mean_speed(s), "m/s");
+    add(out, "mean_speed", i, mean_speed(s, m), "m/s");
     add(out, "smoothness_ldlj", i, smoothness(s, m), "1");
     for (const auto& port : m.ports) {
       if (port.instrument != i) continue;
@@ -75,6 +80,9 @@ std::vector<MetricValue> compute_metrics(const SessionData& data, const MetricSe
     add(out, "force_mean_nonzero", i, f.mean_nonzero, "N");
     add(out, "time_above_force_threshold", i, f.time_above, "s");
     add(out, "impulse_above_force_threshold", i, f.impulse_above, "N*s");
+    const ForceStats fd = force_stats(s, m, ForceKind::Device);
+    add(out, "device_force_peak", i, fd.peak, "N");
+    add(out, "device_force_rms", i, fd.rms, "N");
     sum_path += L;
     sum_angle += A;
     sum_moves += moves;

@@ -1,4 +1,5 @@
-// Force metrics of one instrument, from the force sent to the device (sample-and-hold in time).
+// Force metrics of one instrument (sample-and-hold in time), from the instrument-tissue force or
+// the force sent to the device.
 #include <algorithm>
 #include <cmath>
 
@@ -6,11 +7,11 @@
 
 namespace trocar::metrics {
 
-ForceStats force_stats(std::span<const ToolSample> s, const MetricSettings& m) {
+ForceStats force_stats(std::span<const ToolSample> s, const MetricSettings& m, ForceKind kind) {
   ForceStats f;
   double T = 0.0, f2 = 0.0, nz_int = 0.0, nz_T = 0.0;
   for (std::size_t i = 0; i < s.size(); ++i) {
-    const double F = force_magnitude(s[i]);
+    const double F = kind == ForceKind::Tissue ? force_magnitude(s[i]) : device_force_magnitude(s[i]);
     f.peak = std::max(f.peak, F);
     if (i + 1 == s.size()) break;
     const double dt = s[i + 1].t - s[i].t;

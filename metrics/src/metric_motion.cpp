@@ -36,6 +36,17 @@ double angular_path(std::span<const ToolSample> s) {
   return a;
 }
 
+double shaft_swing(std::span<const ToolSample> s, const Vec3& port) {
+  double a = 0.0;
+  for (std::size_t i = 1; i < s.size(); ++i) {
+    const Vec3 u = to_vec3(s[i - 1].pos) - port, w = to_vec3(s[i].pos) - port;
+    const double nu = norm(u), nw = norm(w);
+    if (nu <= 0 || nw <= 0) continue;
+    a += std::atan2(norm(cross(u, w)), dot(u, w));
+  }
+  return a;
+}
+
 std::vector<double> tip_speed(std::span<const ToolSample> s) {
   std::vector<double> v(s.size(), 0.0);
   for (std::size_t i = 0; i + 1 < s.size(); ++i) {
@@ -90,10 +101,15 @@ double idle_time(std::span<const ToolSample> s, const MetricSettings& m) {
   return total;
 }
 
-double mean_speed(std::span<const ToolSample> s) {
-  if (s.size() < 2) return 0.0;
-  const double T = s.back().t - s.front().t;
-  return T > 0 ? path_length(s) / T : 0.0;
+double mean_speed(std::span<const ToolSample> s, const MetricSettings& m) {
+  double L = 0.0, T = 0.0;
+  std::size_t i = 0;
+  for (const auto& mv : movements(s, m)) {
+    T += mv.second - mv.first;
+    while (i < s.size() && s[i].t < mv.first) ++i;
+    for (; i + 1 < s.size() && s[i + 1].t <= mv.second; ++i) L += norm(to_vec3(s[i + 1].pos) - to_vec3(s[i].pos));
+  }
+  return T > 0 ? L / T : 0.0;
 }
 
 double economy_of_motion(std::span<const ToolSample> s, const MetricSettings& m) {

@@ -47,17 +47,26 @@ double log_dimensionless_jerk(std::span<const ToolSample> s, double t0, double t
   return -std::log(T * T * T / (vpeak * vpeak) * jj);
 }
 
+std::pair<double, double> task_phase(std::span<const ToolSample> s, const MetricSettings& m) {
+  const auto mv = movements(s, m);
+  if (mv.empty()) return {0.0, 0.0};
+  // from the first movement's onset back, and from the last one's end on, to where the tip is at
+  // rest (speed below 1 % of the movement threshold, at most 0.5 s further): a threshold that trims
+  // a slow reach's tails more than a fast one's would make the same path read smoother when slowed
+  const auto v = tip_speed(s);
+  const double rest = 0.01 * m.move_speed, reach = 0.5;
+  std::size_t a = 0, b = s.size() - 1;
+  while (a + 1 < s.size() && s[a + 1].t <= mv.front().first) ++a;
+  while (a > 0 && v[a - 1] > rest && s[a - 1].t >= mv.front().first - reach) --a;
+  while (b > 0 && s[b - 1].t >= mv.back().second) --b;
+  while (b + 1 < s.size() && v[b] > rest && s[b + 1].t <= mv.back().second + reach) ++b;
+  return {std::min(s[a].t, mv.front().first), std::max(s[b].t, mv.back().second)};
+}
+
 double smoothness(std::span<const ToolSample> s, const MetricSettings& m) {
-  double total = 0.0;
-  int n = 0;
-  for (const auto& mv : movements(s, m)) {
-    const double l = log_dimensionless_jerk(s, mv.first, mv.second, m);
-    if (std::isfinite(l)) {
-      total += l;
-      ++n;
-    }
-  }
-  return n > 0 ? total / n : std::numeric_limits<double>::quiet_NaN();
+  const auto [t0, t1] = task_phase(s, m);
+  if (!(t1 > t0)) return std::numeric_limits<double>::quiet_NaN();
+  return log_dimensionless_jerk(s, t0, t1, m);
 }
 
 }  // namespace trocar::metrics

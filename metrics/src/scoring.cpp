@@ -8,19 +8,50 @@
 
 namespace trocar::metrics {
 
+namespace {
+
+// how far the value is on the wrong side of the benchmark, in the metric's unit
+double excess_of(const MetricRule& rule, double value) {
+  return rule.direction == Direction::LowerIsBetter ? value - rule.benchmark : rule.benchmark - value;
+}
+
+bool beyond_limit(const MetricRule& rule, double value) {
+  if (!rule.limit) return false;
+  if (!std::isfinite(value)) return true;
+  return rule.direction == Direction::LowerIsBetter ? value > *rule.limit : value < *rule.limit;
+}
+
+}  // namespace
+
+double rule_z(const MetricRule& rule, double value) {
+  if (!(rule.spread > 0) || !std::isfinite(value)) return std::nan("");
+  return excess_of(rule, value) / rule.spread;
+}
+
+bool needs_completion(const std::string& name) {
+  return name == "total_time" || name.rfind("step_time.", 0) == 0 || name == "path_length" ||
+         name == "angular_path" || name == "movements" || name == "idle_time";
+}
+
 double score_metric(const MetricRule& rule, double value) {
   if (!std::isfinite(value)) return 0.0;
-  // how far the value is on the wrong side of the benchmark, in the metric's unit
-  const double excess = rule.direction == Direction::LowerIsBetter ? value - rule.benchmark : rule.benchmark - value;
+  // excess beyond the level that still scores 100, and the distance over which the score falls
+  // to 0: metric units for absolute rules, spreads beyond the expert band for cohort rules
+  const double excess = rule.spread > 0 ? rule_z(rule, value) - rule.z_band : excess_of(rule, value);
   if (excess <= 0) return 100.0;
   if (!(rule.tolerance > 0)) return 0.0;
-  return 100.0 * std::clamp(1.0 - excess / rule.tolerance, 0.0, 1.0);
+  const double s = 100.0 * (1.0 - excess / rule.tolerance);
+  return rule.growing ? s : std::clamp(s, 0.0, 100.0);
 }
 
 ScoreResult score_session(const ScoringRules& rules, const std::vector<MetricValue>& values,
-                          const std::vector<StoredEvent>& events, double task_time_s) {
+                          const std::vector<StoredEvent>& events, double task_time_s, const std::string& outcome,
+                          double progress) {
   ScoreResult r;
+  r.completed = outcome == "completed";
+  r.progress = r.completed ? 1.0 : std::clamp(std::isfinite(progress) ? progress : 0.0, 0.0, 1.0);
   double wsum = 0.0, total = 0.0;
+  std::string limit_reason;
   for (const auto& rule : rules.metrics) {
     MetricScore ms;
     ms.rule = rule;
@@ -28,13 +59,28 @@ ScoreResult score_session(const ScoringRules& rules, const std::vector<MetricVal
       ms.found = true;
       ms.value = v->value;
       ms.score = score_metric(rule, v->value);
+      const double z = rule_z(rule, v->value);
+      if (std::isfinite(z)) ms.z = z;
+      if (beyond_limit(rule, v->value)) {
+        ms.over_limit = true;
+        ms.score = std::min(ms.score, 0.0);
+        if (rule.critical && limit_reason.empty())
+          limit_reason = (rule.description.empty() ? rule.metric : rule.description) + " (" + rule.metric + " " +
+                         json::number_text(std::round(v->value * 1e4) / 1e4) + ", limit " +
+                         json::number_text(*rule.limit) + ")";
+      }
+      // the time (or path) of a session that did not finish the task is not a completion time
+      if (!r.completed && needs_completion(rule.metric)) {
+        ms.no_time_credit = true;
+        ms.score = std::min(ms.score, 0.0);
+      }
     }
     wsum += std::max(0.0, rule.weight);
     total += std::max(0.0, rule.weight) * ms.score;
     r.per_metric.push_back(ms);
   }
   // no weighted metrics: the score is 100 unless something critical happened
-  r.score = wsum > 0 ? total / wsum : 100.0;
+  r.score = r.progress * (wsum > 0 ? std::clamp(total / wsum, 0.0, 100.0) : 100.0);
   for (const auto& c : rules.critical) {
     for (const auto& e : events) {
       if (e.type == c.event_type) {
@@ -46,7 +92,11 @@ ScoreResult score_session(const ScoringRules& rules, const std::vector<MetricVal
     }
     if (r.critical_failure) break;
   }
-  r.passed = !r.critical_failure && r.score >= rules.pass_score;
+  if (!r.critical_failure && !limit_reason.empty()) {
+    r.critical_failure = true;
+    r.critical_reason = limit_reason;
+  }
+  r.passed = r.completed && !r.critical_failure && r.score >= rules.pass_score;
 
   if (rules.fls_cutoff_s > 0) {
     double penalties = 0.0;
@@ -56,7 +106,7 @@ ScoreResult score_session(const ScoringRules& rules, const std::vector<MetricVal
         if (const MetricValue* v = find_metric(values, p.metric, -1); v && std::isfinite(v->value))
           penalties += p.seconds * v->value;
     }
-    const double raw = std::max(0.0, rules.fls_cutoff_s - task_time_s - penalties);
+    const double raw = r.completed ? std::max(0.0, rules.fls_cutoff_s - task_time_s - penalties) : 0.0;
     const double norm = rules.fls_normaliser > 0 ? rules.fls_normaliser : rules.fls_cutoff_s;
     r.fls_raw = raw;
     r.fls_normalized = raw / norm * 100.0;
@@ -76,6 +126,16 @@ json::Value to_json(const ScoringRules& r) {
     o.set("tolerance", m.tolerance);
     o.set("weight", m.weight);
     o.set("direction", m.direction == Direction::LowerIsBetter ? "lower" : "higher");
+    if (m.spread > 0) {
+      o.set("spread", m.spread);
+      o.set("z_band", m.z_band);
+    }
+    if (m.growing) o.set("growing", true);
+    if (m.limit) {
+      o.set("limit", *m.limit);
+      o.set("critical", m.critical);
+    }
+    if (!m.description.empty()) o.set("description", m.description);
     ms.push(o);
   }
   v.set("metrics", ms);
@@ -120,6 +180,13 @@ Result<ScoringRules> rules_from_json(const json::Value& v, const std::string& wh
       return make_error(where, "metrics[" + std::to_string(i) + "].direction: must be \"lower\" or \"higher\"");
     m.direction = dir == "lower" ? Direction::LowerIsBetter : Direction::HigherIsBetter;
     if (!(m.tolerance > 0)) return make_error(where, "metrics[" + std::to_string(i) + "].tolerance: must be > 0");
+    m.spread = o["spread"].as_number(0);
+    if (!(m.spread >= 0)) return make_error(where, "metrics[" + std::to_string(i) + "].spread: must be >= 0");
+    m.z_band = o["z_band"].as_number(m.z_band);
+    m.growing = o["growing"].as_bool(false);
+    if (o["limit"].is_number()) m.limit = o["limit"].as_number();
+    m.critical = o["critical"].as_bool(false);
+    if (o["description"].is_string()) m.description = o["description"].as_string();
     r.metrics.push_back(m);
     ++i;
   }
@@ -136,6 +203,8 @@ Result<ScoringRules> rules_from_json(const json::Value& v, const std::string& wh
 json::Value to_json(const ScoreResult& r) {
   json::Value v = json::Value::object();
   v.set("score", r.score);
+  v.set("completed", r.completed);
+  v.set("progress", r.progress);
   v.set("passed", r.passed);
   v.set("critical_failure", r.critical_failure);
   v.set("critical_reason", r.critical_reason);
@@ -153,6 +222,11 @@ json::Value to_json(const ScoreResult& r) {
     o.set("weight", m.rule.weight);
     o.set("direction", m.rule.direction == Direction::LowerIsBetter ? "lower" : "higher");
     o.set("score", m.score);
+    if (m.rule.spread > 0) o.set("spread", m.rule.spread);
+    o.set("z", m.z ? json::Value(*m.z) : json::Value());
+    if (m.rule.limit) o.set("limit", *m.rule.limit);
+    o.set("over_limit", m.over_limit);
+    if (m.no_time_credit) o.set("no_time_credit", true);
     ms.push(o);
   }
   v.set("metrics", ms);

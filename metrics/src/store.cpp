@@ -415,9 +415,10 @@ Result<std::vector<ToolSample>> Store::samples(std::int64_t session) {
   std::vector<ToolSample> out;
   int rc;
   while ((rc = st.step()) == SQLITE_ROW) {
-    if (st.i64(3) != detail::kSampleFormat)
+    const int format = static_cast<int>(st.i64(3));
+    if (format != 1 && format != detail::kSampleFormat)
       return make_error(path_, "session " + std::to_string(session) + ": unknown sample block format " + std::to_string(st.i64(3)));
-    if (!detail::unpack_samples(st.blob(4), st.bytes(4), static_cast<std::size_t>(st.i64(2)), st.f64(1),
+    if (!detail::unpack_samples(format, st.blob(4), st.bytes(4), static_cast<std::size_t>(st.i64(2)), st.f64(1),
                                 static_cast<int>(st.i64(0)), out))
       return make_error(path_, "session " + std::to_string(session) + ": a sample block has the wrong size");
   }

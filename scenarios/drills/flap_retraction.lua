@@ -86,11 +86,22 @@ local function retracted()
   return holding_flap() and edge_y < -0.03 and sim.exposed("target") >= EXPOSED
 end
 
+-- tears: the engine's damage event (strain over a tissue's tear limit for its tear_duration, 5 ms,
+-- so a one-step spike where a jaw touches a light sheet node does not count). Every tissue has a
+-- damage model (assets/materials.lua): the peritoneum tears at 40 % strain, the abdominal wall is
+-- damaged at 50 % (pressing or stabbing into it, or pulling on it).
+local torn = {}
+on_tear(function(events)
+  for _, e in ipairs(events) do torn[e.tissue] = true end
+end)
 local no_tear = {
-  -- a tear is the engine's damage event: strain over the limit for the tissue's tear_duration
-  -- (5 ms), so a one-step spike where a jaw touches a light sheet node does not count
-  when = function() return sim.count("tear") > 0 end,
+  when = function() return torn.peritoneum == true end,
   message = "the peritoneum tore (strain over the tear limit)",
+  critical = true,
+}
+local no_wall_damage = {
+  when = function() return torn.wall == true end,
+  message = "the abdominal wall was damaged (strain over its limit: pressed or pulled too hard)",
   critical = true,
 }
 
@@ -99,7 +110,7 @@ step "reach" {
   done = function() return sim.tip_distance("grasper", "flap_edge") < 0.006 end,
   time_limit = 40,
   hints = { "The free edge is the one farthest from the hinge, nearest to your port." },
-  fail = { no_tear },
+  fail = { no_tear, no_wall_damage },
 }
 
 step "grasp" {
@@ -107,7 +118,7 @@ step "grasp" {
   done = holding_flap,
   time_limit = 40,
   hints = { { after = 8, text = "Open the jaws, place them around the edge, then close." } },
-  fail = { no_tear },
+  fail = { no_tear, no_wall_damage },
 }
 
 step "retract" {
@@ -117,6 +128,7 @@ step "retract" {
   hints = { { after = 10, text = "Lift and fold the flap back over its attached edge." } },
   fail = {
     no_tear,
+    no_wall_damage,
     { when = function() return not holding_flap() end, message = "the flap slipped out of the jaws" },
   },
 }
@@ -128,6 +140,7 @@ step "hold" {
   time_limit = 20,
   fail = {
     no_tear,
+    no_wall_damage,
     { when = function() return not holding_flap() end, message = "the flap was dropped before 3 s" },
   },
 }
@@ -136,6 +149,7 @@ step "release" {
   instruction = "Open the jaws and release the flap.",
   done = function() return sim.grasped("grasper") == 0 end,
   time_limit = 20,
+  fail = { no_tear, no_wall_damage },
 }
 
 on_grasp_missed(function(events)
@@ -151,23 +165,55 @@ end)
 
 -- scoring -------------------------------------------------------------------------------------
 
+-- Benchmarks come from an expert cohort: `trocar proficiency scenarios/drills/flap_retraction.lua
+-- --experts 20 --seed 1` writes scenarios/lib/benchmarks/flap_retraction.lua (expert median and
+-- spread of every metric, with provenance). A cohort rule scores 100 within z_band = 2 spreads of
+-- the expert median and falls to 0 at `tolerance` = 6 spreads beyond that band (docs/metrics.md §7).
+-- Without the file the fallback absolute benchmarks below apply.
+local have_cohort, cohort = pcall(require, "benchmarks.flap_retraction")
+local function bench(key, rule)
+  local b = have_cohort and cohort.metrics[key]
+  if b and b.spread > 0 then
+    rule.benchmark, rule.spread, rule.tolerance = b.median, b.spread, 6
+  end
+  return rule
+end
+
 scoring {
   pass = 70,
   metrics = {
-    { metric = "total_time", label = "time to complete", unit = "s", benchmark = 12, tolerance = 25 },
-    { metric = "path_length", instrument = "grasper", label = "path length", unit = "m",
-      benchmark = 0.15, tolerance = 0.25 },
-    { metric = "force_peak", instrument = "grasper", label = "peak force", unit = "N",
-      benchmark = 1.5, tolerance = 2.0, weight = 2 },
-    { metric = "time_above_force_threshold", instrument = "grasper", label = "time above 2.5 N",
-      unit = "s", benchmark = 0, tolerance = 1.0, weight = 2 },
-    { metric = "smoothness_ldlj", instrument = "grasper", label = "smoothness (LDLJ)",
-      benchmark = -8, tolerance = 8, better = "higher" },
+    -- performance against the expert cohort
+    bench("total_time", { metric = "total_time", label = "time to complete", unit = "s", benchmark = 12, tolerance = 25 }),
+    bench("path_length@grasper", { metric = "path_length", instrument = "grasper", label = "path length", unit = "m",
+      benchmark = 0.19, tolerance = 0.25 }),
+    bench("angular_path@grasper", { metric = "angular_path", instrument = "grasper", label = "angular path",
+      unit = "rad", benchmark = 0.5, tolerance = 1.5 }),
+    bench("smoothness_ldlj@grasper", { metric = "smoothness_ldlj", instrument = "grasper",
+      label = "smoothness (LDLJ, task phase)", benchmark = -15, tolerance = 8, better = "higher" }),
+    bench("force_peak@grasper", { metric = "force_peak", instrument = "grasper", label = "peak tissue force",
+      unit = "N", benchmark = 1.5, tolerance = 2.0, weight = 2, growing = true }),
+    bench("contact_time.wall", { metric = "contact_time.wall", label = "contact with the wall", unit = "s",
+      benchmark = 1.0, tolerance = 3.0 }),
     { metric = "missed_grasps", label = "missed grasps", unit = "count", benchmark = 0, tolerance = 2,
       value = function() return misses end },
+    -- safety: limits and penalties that keep growing (LapSim / LAP Mentor treat damage this way)
+    { metric = "time_above_force_threshold", instrument = "grasper", label = "time above 2.5 N",
+      unit = "s", benchmark = 0, tolerance = 0.5, weight = 2, growing = true },
+    { metric = "tissue_strain_peak.peritoneum", label = "peritoneum strain (of tear limit)", unit = "1",
+      benchmark = 0.6, tolerance = 0.4, weight = 2, growing = true },
+    { metric = "tissue_strain_time_above_80.peritoneum", label = "peritoneum time above 80 % of tear limit",
+      unit = "s", benchmark = 0, tolerance = 0.5, weight = 1, growing = true },
+    { metric = "tissue_strain_peak.wall", label = "wall strain (of damage limit)", unit = "1",
+      benchmark = 0.6, tolerance = 0.4, weight = 1, growing = true },
+    bench("penetration_max.wall", { metric = "penetration_max.wall", label = "penetration into the wall", unit = "m",
+      benchmark = 0.004, tolerance = 0.004, weight = 2, growing = true,
+      limit = 0.009, critical = true, description = "the instrument was pushed 9 mm or more into the abdominal wall" }),
+    { metric = "grasps.wall", label = "grasps of the wall (wrong tissue)", unit = "count",
+      benchmark = 0, tolerance = 1, weight = 1, limit = 0.5, critical = true,
+      description = "the abdominal wall was grasped (wrong tissue)" },
   },
   critical = {
-    { event = "tear", description = "the peritoneum tore (strain over the tear limit)" },
+    { event = "tear", description = "tissue damage (strain over a tissue's tear limit)" },
   },
   settings = { force_threshold = 2.5 },
 }

@@ -134,6 +134,14 @@ void read_procedure(lua_State* L, const std::vector<Decl>& decls, const SceneCon
                   if (better != "lower" && better != "higher")
                     m.problem(m.what() + ": better must be \"lower\" or \"higher\"");
                   md.higher_is_better = better == "higher";
+                  md.spread = m.non_negative("spread", 0.0);
+                  md.z_band = m.non_negative("z_band", 2.0);
+                  md.growing = m.boolean("growing", false);
+                  md.has_limit = m.has("limit");
+                  md.limit = m.number("limit", 0.0);
+                  md.critical = m.boolean("critical", false);
+                  if (md.critical && !md.has_limit) m.problem(m.what() + ": critical needs a limit");
+                  md.description = m.string("description");
                   md.value = m.function("value");
                   sc.metrics.push_back(std::move(md));
                 });

@@ -16,6 +16,7 @@
 #include "trocar/lua/effects.h"
 #include "trocar/session/path_perturbation.h"
 #include "session_haptics.h"
+#include "trocar/session/population.h"
 #include "trocar/metrics/evaluate.h"
 #include "trocar/metrics/recorder.h"
 #include "trocar/metrics/scoring.h"
@@ -65,7 +66,8 @@ std::pair<double, double> median_p99(std::vector<double>& v) {
   return {v[v.size() / 2], v[std::min(v.size() - 1, v.size() * 99 / 100)]};
 }
 
-Result<DeviceChoice> open_device(const Scenario& s, const std::string& spec_in, const Say& say) {
+Result<DeviceChoice> open_device(const Scenario& s, const std::string& spec_in, std::int64_t seed, int attempt,
+                                 const Say& say) {
   DeviceChoice out;
   std::string spec = spec_in;
   if (spec.empty()) {
@@ -84,6 +86,22 @@ Result<DeviceChoice> open_device(const Scenario& s, const std::string& spec_in, 
   limits.max_force_rate = 1e6;
   if (spec.rfind("scripted:", 0) == 0) {
     const std::string name = spec.substr(9);
+    // a scripted population (population.h): a group name with a seed, or one the scenario ships no
+    // trajectory for
+    if (const auto skill = skill_from_name(name); skill && (seed >= 0 || !s.find_trajectory(name))) {
+      const TrajectoryDef* tmpl = population_template(s);
+      if (!tmpl) return make_error("--device " + spec, "the scenario ships no trajectory to draw a population from");
+      const std::uint64_t sd = seed >= 0 ? static_cast<std::uint64_t>(seed) : 1u;
+      const Trainee trainee = draw_trainee(*skill, sd);
+      auto keys = synthesize_attempt(trainee, *tmpl, attempt);
+      if (!keys.ok()) return keys.error();
+      out.instrument = tmpl->instrument;
+      out.name = spec + " seed " + std::to_string(sd) + " attempt " + std::to_string(attempt);
+      auto dev = std::make_unique<haptics::ScriptedDevice>(std::move(keys.value()), out.name, limits);
+      out.duration = dev->duration();
+      out.device = std::move(dev);
+      return out;
+    }
     if (const TrajectoryDef* t = s.find_trajectory(name)) {
       out.instrument = t->instrument;
       std::vector<haptics::Keyframe> keys;
@@ -136,6 +154,12 @@ metrics::ScoringRules to_rules(const Scenario& s) {
     mr.tolerance = m.tolerance;
     mr.weight = m.weight;
     mr.direction = m.higher_is_better ? metrics::Direction::HigherIsBetter : metrics::Direction::LowerIsBetter;
+    mr.spread = m.spread;
+    mr.z_band = m.z_band;
+    mr.growing = m.growing;
+    if (m.has_limit) mr.limit = m.limit;
+    mr.critical = m.critical;
+    mr.description = m.description;
     r.metrics.push_back(mr);
   }
   r.pass_score = s.scoring.pass_score;
@@ -146,7 +170,7 @@ metrics::ScoringRules to_rules(const Scenario& s) {
   return r;
 }
 
-metrics::MetricSettings to_settings(const Scenario& s) {
+metrics::MetricSettings to_settings(const Scenario& s, const World& world) {
   metrics::MetricSettings m;
   const auto& st = s.scoring.settings;
   auto get = [&](const char* k, double* v) {
@@ -166,7 +190,9 @@ metrics::MetricSettings to_settings(const Scenario& s) {
   if (s.world.camera.present) {
     metrics::CameraFrustum c;
     c.eye = s.world.camera.port;
-    c.forward = s.world.camera.direction;
+    // the view direction of an angled scope is its axis tilted by scope_angle (the world computes
+    // it, the viewer renders it): what the trainee sees, not where the scope points
+    c.forward = world.camera_view_direction();
     c.up = s.world.camera.up;
     c.vertical_fov = s.world.camera.fov;
     m.camera = c;
@@ -197,7 +223,7 @@ Result<SessionResult> run_session(Scenario& scenario, const SessionOptions& opti
     dev.name = dev.device->name();
     dev.instrument = scenario.world.instruments.empty() ? "" : scenario.world.instruments.front().name;
   } else {
-    auto dev_r = open_device(scenario, options.device, say);
+    auto dev_r = open_device(scenario, options.device, options.seed, options.attempt, say);
     if (!dev_r.ok()) return dev_r.error();
     dev = std::move(dev_r.value());
   }
@@ -221,7 +247,7 @@ Result<SessionResult> run_session(Scenario& scenario, const SessionOptions& opti
     for (const InstrumentDef& i : scenario.world.instruments) def.instruments.push_back(i.name);
     def.sample_rate_hz = 1000.0;
     def.scoring_rules_json = metrics::to_json(rules).dump();
-    def.metric_settings_json = metrics::to_json(to_settings(scenario)).dump();
+    def.metric_settings_json = metrics::to_json(to_settings(scenario, world)).dump();
     res.db_path = options.db_path.empty() ? metrics::Store::default_path() : options.db_path;
     metrics::RecorderSettings rs;
     rs.sample_capacity = 1u << 16;
@@ -262,6 +288,12 @@ Result<SessionResult> run_session(Scenario& scenario, const SessionOptions& opti
   in.position = world.instrument_input(tool).handle_offset;  // handle space: until the first reading
   Vec3 last_tip = world.instrument_tip(tool);
   std::vector<RunEvent> step_events;  // this step's records, reused (keeps its capacity)
+  // safety per tissue (docs/metrics.md §6.2)
+  std::vector<SessionResult::TissueSafety> safety(static_cast<std::size_t>(world.tissue_count()));
+  for (int i = 0; i < world.tissue_count(); ++i) {
+    safety[static_cast<std::size_t>(i)].tissue = world.name(world.tissue_at(i));
+    safety[static_cast<std::size_t>(i)].tear_strain = world.def().tissues[static_cast<std::size_t>(i)].tear_strain;
+  }
 
   while (abort_reason.empty() && !runner.finished()) {
     const double t = world.time();
@@ -315,6 +347,7 @@ Result<SessionResult> run_session(Scenario& scenario, const SessionOptions& opti
     // force back to the device through the haptic safety stages (clamp, rate limit, fade): the
     // haptic thread renders the published model (realtime) or one tick runs here; then the sample
     const Vec3 f = world.instrument_force(tool);
+    Vec3 f_device = f;  // threaded: rendered in the haptic thread; the sample keeps the physics force
     peak_force = std::max(peak_force, norm(f));
     if (hap.threaded()) {
       hap.publish(bridge, world, rep.flags);
@@ -325,6 +358,26 @@ Result<SessionResult> run_session(Scenario& scenario, const SessionOptions& opti
         break;
       }
       device.write(tick.output);
+      f_device = tick.output.force;
+    }
+    {
+      const StepEvents ev = world.events();
+      for (int i = 0; i < world.tissue_count(); ++i) {
+        auto& sf = safety[static_cast<std::size_t>(i)];
+        const TissueId tid = world.tissue_at(i);
+        if (sf.tear_strain > 0) {
+          const double frac = world.max_strain(tid) / sf.tear_strain;
+          sf.strain_peak = std::max(sf.strain_peak, frac);
+          if (frac > 0.8) sf.strain_time_above += dt;
+        }
+        if (world.in_contact(tool, tid)) sf.contact_time += dt;
+        sf.penetration_max = std::max(sf.penetration_max, world.contact_depth(tool, tid));
+        bool holds = false;
+        for (const GraspedNode& g : world.grasped_nodes(tool)) holds = holds || g.tissue == tid;
+        if (holds) sf.grasp_time += dt;
+        for (const GraspEvent& g : ev.grasp)
+          if (g.instrument == tool && g.tissue == tid) ++sf.grasps;
+      }
     }
     const Vec3 tip = world.instrument_tip(tool);
     if (recorder) {
@@ -335,6 +388,7 @@ Result<SessionResult> run_session(Scenario& scenario, const SessionOptions& opti
         smp.pos[k] = static_cast<float>(tip[k]);
         smp.vel[k] = static_cast<float>(v[k]);
         smp.force[k] = static_cast<float>(f[k]);
+        smp.device_force[k] = static_cast<float>(f_device[k]);
       }
       smp.quat[0] = static_cast<float>(in.orientation.w);  // the device's, so a replay has the roll
       smp.quat[1] = static_cast<float>(in.orientation.x);
@@ -381,6 +435,7 @@ Result<SessionResult> run_session(Scenario& scenario, const SessionOptions& opti
   res.physics_steps = step_times.size();
   std::tie(res.step_time_median, res.step_time_p99) = median_p99(step_times);
   std::tie(res.lua_time_median, res.lua_time_p99) = median_p99(lua_times);
+  res.safety = safety;
   res.steps = runner.outcomes();
   res.reasons = runner.failure_reasons();
   if (!abort_reason.empty() &&
@@ -407,6 +462,16 @@ Result<SessionResult> run_session(Scenario& scenario, const SessionOptions& opti
     for (std::size_t i = 0; i < res.steps.size(); ++i) {
       const StepOutcome& o = res.steps[i];
       recorder->add_step_result(metrics::StepResult{o.name, o.t_start, o.t_end, o.completed, static_cast<int>(i)});
+    }
+    for (const auto& sf : safety) {
+      if (sf.tear_strain > 0) {
+        recorder->add_scenario_metric("tissue_strain_peak." + sf.tissue, sf.strain_peak, "1");
+        recorder->add_scenario_metric("tissue_strain_time_above_80." + sf.tissue, sf.strain_time_above, "s");
+      }
+      recorder->add_scenario_metric("contact_time." + sf.tissue, sf.contact_time, "s");
+      recorder->add_scenario_metric("grasp_time." + sf.tissue, sf.grasp_time, "s");
+      recorder->add_scenario_metric("grasps." + sf.tissue, sf.grasps, "count");
+      recorder->add_scenario_metric("penetration_max." + sf.tissue, sf.penetration_max, "m");
     }
     for (const auto& [name, value] : own) {
       std::string unit = "1";
@@ -436,7 +501,7 @@ Result<SessionResult> run_session(Scenario& scenario, const SessionOptions& opti
       const metrics::ScoreResult& score = sc.value();
       res.scored = true;
       res.score = score.score;
-      res.passed = score.passed && res.outcome == "completed";
+      res.passed = score.passed;  // the one rule: completed, no critical error, score >= pass mark
       for (std::size_t i = 0; i < score.per_metric.size() && i < scenario.scoring.metrics.size(); ++i) {
         const metrics::MetricScore& ms = score.per_metric[i];
         const MetricRuleDef& d = scenario.scoring.metrics[i];
@@ -449,6 +514,7 @@ Result<SessionResult> run_session(Scenario& scenario, const SessionOptions& opti
         if (!ms.found) res.reasons.push_back("metric '" + d.metric + "' was not recorded");
       }
       if (score.critical_failure) res.reasons.push_back("critical error: " + score.critical_reason);
+      if (!score.completed) res.reasons.push_back("the procedure was not completed (outcome " + res.outcome + ")");
       if (score.score < scenario.scoring.pass_score)
         res.reasons.push_back("score " + fmtd("%.1f", score.score) + " is below the pass mark " +
                               fmtd("%.0f", scenario.scoring.pass_score));

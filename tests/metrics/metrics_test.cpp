@@ -36,7 +36,7 @@ TEST_CASE("path length of a sampled circle is its circumference", "[metrics][mot
   const auto s = sample_path([&](double t) { return Vec3{r * std::cos(kPi * t), r * std::sin(kPi * t), 0.1}; }, 2.0, 1000.0);
   // chord error is (dtheta^2 / 24) relative = 4e-7 at 1 kHz; float32 positions add ~1e-8 m per step
   CHECK(path_length(s) == Approx(2 * kPi * r).epsilon(1e-5));
-  CHECK(mean_speed(s) == Approx(kPi * r).epsilon(1e-5));
+  CHECK(mean_speed(s, MetricSettings{}) == Approx(kPi * r).epsilon(1e-5));  // always moving
 }
 
 TEST_CASE("angular path of a constant-rate rotation is rate times time, for q and -q", "[metrics][motion]") {
@@ -64,7 +64,9 @@ TEST_CASE("movements, idle time and speed of two minimum-jerk reaches", "[metric
   const double ti = tau_at_speed(m.idle_speed);
   CHECK(idle_time(s, m) == Approx(4.0 + 4.0 * ti).margin(0.005));
   CHECK(path_length(s) == Approx(0.2).epsilon(1e-5));
-  CHECK(mean_speed(s) == Approx(0.2 / 6.0).epsilon(1e-5));
+  // mean speed while moving: the path inside the movements over their duration (the idle 4 s do not
+  // dilute it); the tails below 0.01 m/s hold a negligible part of the path
+  CHECK(mean_speed(s, m) == Approx(0.2 / (2.0 * (1.0 - 2.0 * tm))).epsilon(0.01));
 
   SECTION("a pause shorter than the merge gap does not split a movement") {
     auto f = [](double t) { return Vec3{0.05 * min_jerk(t) + 0.05 * min_jerk(t - 1.05), 0, 0}; };
@@ -85,11 +87,12 @@ TEST_CASE("log dimensionless jerk of a minimum-jerk reach matches the closed for
   const auto s = sample_path(two_reaches, 6.0, 1000.0);
   MetricSettings m;
   CHECK(log_dimensionless_jerk(s, 1.0, 2.0, m) == Approx(expected).epsilon(0.01));
-  // the movement mean over detected movements: with a near-zero onset threshold the movement
-  // boundaries are the reach's own, so the same answer
+  // over the task phase: with a near-zero onset threshold the phase of a single reach is the
+  // reach itself, so the same answer
   MetricSettings fine;
   fine.move_speed = 1e-4;
-  CHECK(smoothness(s, fine) == Approx(expected).epsilon(0.02));
+  const auto one = sample_path([](double t) { return Vec3{0.1 * min_jerk(t - 1.0), 0, 0}; }, 3.0, 1000.0);
+  CHECK(smoothness(one, fine) == Approx(expected).epsilon(0.02));
   // a reach with a superposed 4 Hz tremor of 2 mm is less smooth (more negative)
   auto tremor = sample_path([](double t) {
     Vec3 p = two_reaches(t);

@@ -239,6 +239,7 @@ TEST_CASE("trocar report on the command line", "[report][cli]") {
 
   // trocar replay: the stored samples reproduce the stored metrics
   CHECK(run(trocar + " replay " + std::to_string(c.sessions[2].id) + " --db " + c.db, out) == 0);
+  INFO(out);
   CHECK(contains(out, " 0 mismatched"));
   CHECK(run(trocar + " replay 999 --db " + c.db + " 2>/dev/null", out) == 1);
   CHECK(run(trocar + " replay --db " + c.db + " 2>/dev/null", out) == 2);

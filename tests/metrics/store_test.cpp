@@ -353,7 +353,7 @@ TEST_CASE("size on disk of one minute of two instruments at 1 kHz", "[store][siz
     }
   }  // closing the last connection checkpoints the WAL into the main file
   const double bytes_per_minute = static_cast<double>(std::filesystem::file_size(path));
-  const double payload = 2 * 1000 * 60 * 62.0;
+  const double payload = 2 * 1000 * 60 * 74.0;
   CHECK(bytes_per_minute >= payload);
   CHECK(bytes_per_minute / 1e6 < 1.25 * payload / 1e6);
   CHECK(scalar(Store::open(path)->handle(), "PRAGMA page_size") == 16384);

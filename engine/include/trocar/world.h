@@ -436,6 +436,10 @@ class World {
   /// Number of tissue nodes touching the instrument after the last sub-step.
   int contact_count(InstrumentId id) const;
   bool in_contact(InstrumentId id, TissueId tissue) const;
+  /// How deep (m) the instrument is pressed into the tissue after the last sub-step: over the contacts
+  /// with that tissue, the overlap of a surface sample with the tool plus how far that node has been
+  /// pushed from its rest position along the contact normal (0 when not in contact).
+  double contact_depth(InstrumentId id, TissueId tissue) const;
 
   // region queries (invalid ids: null, empty, +inf distances, false, 0)
   TissueId region_tissue(RegionId id) const;             // null for a box/sphere without a tissue

@@ -73,21 +73,30 @@ std::vector<ToolSample> instrument_samples(const std::vector<ToolSample>& all, i
 double path_length(std::span<const ToolSample> s);
 /// Sum of rotation angles between consecutive orientations, 2*acos(|q_i . q_i+1|). rad.
 double angular_path(std::span<const ToolSample> s);
+/// Swing of the shaft about its port: sum of the angles between successive port-to-tip directions. rad.
+double shaft_swing(std::span<const ToolSample> s, const Vec3& port);
 /// Tip speed per sample from position differences (forward difference; last = previous). m/s.
 std::vector<double> tip_speed(std::span<const ToolSample> s);
 /// Moving intervals [t_begin, t_end] (speed > move_speed, merged and filtered as in settings).
 std::vector<std::pair<double, double>> movements(std::span<const ToolSample> s, const MetricSettings& m);
 /// Time spent in idle intervals (speed < idle_speed for at least idle_min_duration). s.
 double idle_time(std::span<const ToolSample> s, const MetricSettings& m);
-/// path_length / (t_last - t_first). m/s.
-double mean_speed(std::span<const ToolSample> s);
+/// Mean speed while moving: the path length inside the detected movements divided by their total
+/// duration (idle time and pauses do not dilute it). 0 without movements. m/s.
+double mean_speed(std::span<const ToolSample> s, const MetricSettings& m);
 /// Reference path / actual path, in (0, 1]; reference = straight line first-to-last tip position
 /// unless settings give one. 1 = no wasted motion. Dimensionless.
 double economy_of_motion(std::span<const ToolSample> s, const MetricSettings& m);
 /// Log dimensionless jerk of the samples in [t0, t1]: -ln((t1-t0)^3 / v_peak^2 * integral |jerk|^2 dt)
 /// (Balasubramanian et al. 2015). Higher (closer to 0) is smoother. Dimensionless.
 double log_dimensionless_jerk(std::span<const ToolSample> s, double t0, double t1, const MetricSettings& m);
-/// Mean LDLJ over the detected movements; NaN when there are none.
+/// The task phase of one instrument: from the start of its first movement to the end of its last
+/// one, each end extended to where the tip is at rest (speed below 1 % of move_speed, at most 0.5 s), so the phase
+/// does not depend on how fast the tails cross the threshold ({0,0} without movements). s.
+std::pair<double, double> task_phase(std::span<const ToolSample> s, const MetricSettings& m);
+/// LDLJ over the whole task phase (one value, Balasubramanian et al. 2015 applied to the complete
+/// task as in Gulde & Hermsdörfer 2018): fragments, pauses and how the speed trace is cut into
+/// movements do not change it; NaN without movements.
 double smoothness(std::span<const ToolSample> s, const MetricSettings& m);
 /// Max and time-mean distance from the port to the tip. m. {0,0} without a port.
 std::pair<double, double> insertion_depth(std::span<const ToolSample> s, const Vec3& port);
@@ -97,6 +106,10 @@ bool in_view(const CameraFrustum& c, const Vec3& p);
 double time_out_of_view(std::span<const ToolSample> s, const CameraFrustum& c);
 
 // ---- force (one instrument) ----
+enum class ForceKind {
+  Tissue,  // ToolSample::force: tissue force on the tip, from the physics
+  Device,  // ToolSample::device_force: the force sent to the device after the haptic stages
+};
 struct ForceStats {
   double peak = 0;            // N, max |F|
   double rms = 0;             // N, sqrt(time-mean |F|^2) over the instrument's sampled time
@@ -104,7 +117,7 @@ struct ForceStats {
   double time_above = 0;      // s, time with |F| > force_threshold
   double impulse_above = 0;   // N*s, integral of (|F| - force_threshold) while above it
 };
-ForceStats force_stats(std::span<const ToolSample> s, const MetricSettings& m);
+ForceStats force_stats(std::span<const ToolSample> s, const MetricSettings& m, ForceKind kind = ForceKind::Tissue);
 
 /// Counts events of the given type.
 int count_events(const std::vector<StoredEvent>& events, const std::string& type);

@@ -18,16 +18,18 @@ struct ToolSample {
   float pos[3] = {0, 0, 0};              // m, tool tip position, world frame
   float quat[4] = {1, 0, 0, 0};          // unit quaternion (w, x, y, z), tool orientation
   float vel[3] = {0, 0, 0};              // m/s, tip velocity
-  float force[3] = {0, 0, 0};            // N, tissue force on the instrument tip (World::instrument_force;
-                                         // not the handle force sent to the device)
+  float force[3] = {0, 0, 0};            // N, tissue force on the instrument tip (World::instrument_force),
+                                         // what the force metrics score
+  float device_force[3] = {0, 0, 0};     // N, force sent to the device (after the haptic stages:
+                                         // clamp, rate limit, fade; the handle force)
   float jaw = 0.0f;                      // rad, jaw opening angle (0 = closed)
   std::uint16_t buttons = 0;             // InstrumentButton bits (trocar/instrument_buttons.h)
   std::uint8_t instrument = 0;           // 0..kMaxInstruments-1, index into the session's tools
   std::uint8_t pad = 0;
 };
 static_assert(std::is_trivially_copyable_v<ToolSample>);
-// 8 (t) + 14 floats * 4 + 2 + 1 + 1 = 68, padded to 72 for the double's alignment.
-static_assert(sizeof(ToolSample) == 72, "ToolSample layout changed: update the packing in sample_codec");
+// 8 (t) + 17 floats * 4 + 2 + 1 + 1 = 80.
+static_assert(sizeof(ToolSample) == 80, "ToolSample layout changed: update the packing in sample_codec");
 
 constexpr int kMaxInstruments = 8;
 
@@ -47,8 +49,13 @@ static_assert(sizeof(EventRecord) == 264);
 EventRecord make_event(double t, const char* type, const char* payload_json = "");
 
 inline Vec3 to_vec3(const float p[3]) { return Vec3{p[0], p[1], p[2]}; }
+/// |tissue force on the tip|, N.
 inline double force_magnitude(const ToolSample& s) {
   return norm(Vec3{s.force[0], s.force[1], s.force[2]});
+}
+/// |force sent to the device|, N.
+inline double device_force_magnitude(const ToolSample& s) {
+  return norm(Vec3{s.device_force[0], s.device_force[1], s.device_force[2]});
 }
 
 /// An event read back from the store.

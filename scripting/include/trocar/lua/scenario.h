@@ -95,6 +95,13 @@ struct MetricRuleDef {
   double tolerance = 1.0;     // > 0, metric unit
   double weight = 1.0;        // >= 0
   bool higher_is_better = false;
+  double spread = 0.0;        // > 0: cohort benchmark (expert median = benchmark), z-scored
+  double z_band = 2.0;        // spreads beyond the median that still score 100 (cohort rules)
+  bool growing = false;       // the penalty keeps growing past the tolerance
+  bool has_limit = false;     // a safety limit ...
+  double limit = 0.0;         // ... in the metric's unit
+  bool critical = false;      // exceeding the limit fails the session
+  std::string description;    // reason text for the limit
   LuaRef value;               // scenario metric: function() -> number, evaluated at the end
 };
 

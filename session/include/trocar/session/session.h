@@ -56,6 +56,12 @@ struct SessionOptions {
   /// s of simulated time at which the session ends (replay: the stored session's duration); < 0 =
   /// none. Overrides the end of a scripted trajectory.
   double end_after = -1.0;
+  /// Scripted populations (population.h): with a seed >= 0, "scripted:expert", "scripted:intermediate"
+  /// and "scripted:novice" draw trainee `seed` of that skill group and play its attempt `attempt`
+  /// (from the scenario's expert trajectory) instead of the shipped trajectory of that name. Without a
+  /// seed, a group name the scenario ships no trajectory for uses seed 1.
+  std::int64_t seed = -1;
+  int attempt = 0;
 };
 
 struct ScoreLine {
@@ -76,6 +82,20 @@ struct SessionResult {
   std::string db_path;
   double sim_time = 0.0;               // s simulated
   double wall_time = 0.0;              // s
+  /// Safety per tissue, also stored as scenario metrics (docs/metrics.md §6.2): peak strain as a
+  /// fraction of the tear limit, time above 80 % of it, instrument contact and grasp time, grasps,
+  /// deepest instrument penetration.
+  struct TissueSafety {
+    std::string tissue;
+    double tear_strain = 0.0;         // the tissue's limit (0 = none: no strain fraction)
+    double strain_peak = 0.0;         // fraction of tear_strain
+    double strain_time_above = 0.0;   // s above 80 % of tear_strain
+    double contact_time = 0.0;        // s
+    double grasp_time = 0.0;          // s
+    int grasps = 0;
+    double penetration_max = 0.0;     // m
+  };
+  std::vector<TissueSafety> safety;
   std::uint64_t physics_steps = 0;
   double step_time_median = 0.0, step_time_p99 = 0.0;  // s of wall time per physics step
   /// s of wall time in the procedure after each physics step (ProcedureRunner::after_step: the Lua
