@@ -250,8 +250,8 @@ trajectory "novice" {
     { t = 2.7, tip = { 0.0, 0.032, 0.012 }, jaw = "closed" },   -- closes on nothing
     { t = 3.1, tip = { 0.0, 0.032, 0.012 } },
     { t = 3.5, tip = { 0.012, 0.03, 0.010 } },
-    { t = 3.9, tip = { -0.004, 0.032, -0.004 } },               -- pushes into the wall beyond the flap
-    { t = 4.4, tip = { 0.0, 0.031, -0.006 } },
+    { t = 3.9, tip = { -0.004, 0.032, -0.001 } },               -- presses on the wall beyond the flap
+    { t = 4.4, tip = { 0.0, 0.031, -0.002 } },
     { t = 5.0, tip = { 0.0, 0.026, 0.010 } },
     { t = 5.8, tip = { 0.0, 0.021, 0.0035 } },
     { t = 6.1, tip = { 0.0, 0.021, 0.0035 }, jaw = "closed" },

@@ -124,8 +124,15 @@ Result<ReplayResult> replay_session(Scenario& scenario, const ReplayOptions& opt
       c.found = true;
       c.replayed = r->value;
       const bool both_nan = std::isnan(c.stored) && std::isnan(c.replayed);
-      c.match = both_nan || std::fabs(c.replayed - c.stored) <=
-                                std::max(options.abs_tolerance, options.rel_tolerance * std::fabs(c.stored));
+      // the session's per-tissue safety metrics (docs/metrics.md §6.2) are peaks and durations of
+      // contact states, which the float32 inputs reproduce to a step or two and a few um of depth
+      double rel = options.rel_tolerance, abs = options.abs_tolerance;
+      auto starts = [&](const char* p) { return s.name.rfind(p, 0) == 0; };
+      if (starts("penetration_max.")) abs = std::max(abs, 2e-5), rel = std::max(rel, 0.01);
+      if (starts("contact_time.") || starts("grasp_time.") || starts("tissue_strain_time_above_80."))
+        abs = std::max(abs, 0.01), rel = std::max(rel, 0.01);
+      if (starts("tissue_strain_peak.")) abs = std::max(abs, 1e-3), rel = std::max(rel, 0.01);
+      c.match = both_nan || std::fabs(c.replayed - c.stored) <= std::max(abs, rel * std::fabs(c.stored));
     }
     ++out.compared;
     if (!c.match) ++out.mismatched;

@@ -89,10 +89,11 @@ TEST_CASE("assess: the shipped expert passes with the view, orientation and both
   // orientation is recorded: the shaft swings about the port, so the angular path is not 0
   CHECK(e.metrics.at("angular_path@grasper") > 0.2);
   CHECK(e.metrics.at("angular_path@grasper") < 2.0);
-  // the tissue force and the force sent to the device are both stored (equal here: the scripted
-  // device's limits do not clamp)
+  // the tissue force and the force sent to the device are both stored: the device gets the handle
+  // force (the fulcrum's lever scales the tip force), so they differ
   CHECK(e.metrics.at("force_peak@grasper") > 0.2);
-  CHECK(e.metrics.at("device_force_peak@grasper") == Approx(e.metrics.at("force_peak@grasper")).epsilon(0.05));
+  CHECK(e.metrics.at("device_force_peak@grasper") > 0.1);
+  CHECK(e.metrics.at("device_force_peak@grasper") != Approx(e.metrics.at("force_peak@grasper")).epsilon(1e-3));
   // safety per tissue: well below the tear limit, the wall only touched
   CHECK(e.metrics.at("tissue_strain_peak.peritoneum") < 0.5);
   CHECK(e.metrics.at("tissue_strain_peak.wall") < 0.5);

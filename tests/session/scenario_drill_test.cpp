@@ -52,12 +52,12 @@ TEST_CASE("drill: the novice fails, and the result names why", "[lua][drill]") {
   // 0.4 tear limit (its earlier path to -0.085 m reached only about 0.27 strain; the tear it used
   // to score there came from contact chatter of a light sheet node, see engine/src/contact.cpp)
   CHECK(contains(reasons, "missed grasps 1 count"));
-  CHECK(contains(reasons, "peak force"));
+  CHECK(contains(reasons, "peak tissue force"));
   CHECK(contains(reasons, "path length"));
-  CHECK(contains(reasons, "critical error: the peritoneum tore"));
+  CHECK(contains(reasons, "critical error in step 'hold': the peritoneum tore"));
   CHECK(contains(reasons, "below the pass mark 70"));
   for (const auto& l : res.score_lines)
-    if (l.label == "peak force") CHECK(l.value > 2.5);  // above the drill's force threshold
+    if (l.label == "peak tissue force") CHECK(l.value > 1.0);  // twice the expert cohort's median
   CHECK(res.outcome == "failed");
 }
 
