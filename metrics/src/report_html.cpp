@@ -93,13 +93,14 @@ Result<std::string> session_html(Store& store, const Value& m) {
   Plot xy{"Tool paths, top view (x-y)", "x (m)", "y (m)", {}, {}, true};
   Plot xz{"Tool paths, front view (x-z)", "x (m)", "z (m)", {}, {}, true};
   Plot speed{"Tip speed", "time (s)", "speed (m/s)", {}, {}, false};
-  Plot force{"Force sent to the device", "time (s)", "|F| (N)", {}, {}, false};
+  Plot force{"Tissue force on the tip (and sent to the device)", "time (s)", "|F| (N)", {}, {}, false};
   for (int i = 0; i < n_inst; ++i) {
     const auto s1 = instrument_samples(*samples, i);
     const std::string name = i < static_cast<int>(info->instruments.size()) ? info->instruments[static_cast<std::size_t>(i)]
                                                                               : "instrument " + std::to_string(i);
     const std::string color = kColors[i % 8];
     Series a{name, color, {}, {}}, b{name, color, {}, {}}, v{name, color, {}, {}}, f{name, color, {}, {}};
+    Series fd{name + " (sent to the device)", kColors[(i + 4) % 8], {}, {}};
     const auto sp = tip_speed(s1);
     for (std::size_t k = 0; k < s1.size(); ++k) {
       a.x.push_back(s1[k].pos[0]);
@@ -110,15 +111,19 @@ Result<std::string> session_html(Store& store, const Value& m) {
       v.y.push_back(sp[k]);
       f.x.push_back(s1[k].t);
       f.y.push_back(force_magnitude(s1[k]));
+      fd.x.push_back(s1[k].t);
+      fd.y.push_back(device_force_magnitude(s1[k]));
     }
     decimate_stride(a.x, a.y, kMaxPlotPoints);
     decimate_stride(b.x, b.y, kMaxPlotPoints);
     decimate_keep_peaks(v.x, v.y, kMaxPlotPoints);
     decimate_keep_peaks(f.x, f.y, kMaxPlotPoints);
+    decimate_keep_peaks(fd.x, fd.y, kMaxPlotPoints);
     xy.series.push_back(std::move(a));
     xz.series.push_back(std::move(b));
     speed.series.push_back(std::move(v));
     force.series.push_back(std::move(f));
+    force.series.push_back(std::move(fd));
   }
   char label[64];
   std::snprintf(label, sizeof label, "moving > %.3g m/s", settings.move_speed);
