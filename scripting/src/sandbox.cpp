@@ -5,11 +5,17 @@
 // holds a C++ object with a destructor at that point: messages are built with lua_pushfstring.
 #include "trocar/lua/sandbox.h"
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <new>
+
+#include <sys/stat.h>
 
 #include <lua.hpp>
+
+#include "trocar/input_file.h"
 
 namespace trocar::lua {
 
@@ -23,7 +29,15 @@ struct Sandbox::Alloc {
   bool memory_exceeded = false;  // set by the allocator, cleared on every entry
   std::int64_t budget = 0;       // instructions per entry
   std::int64_t executed = 0;     // instructions of the current entry (in hook steps)
-  bool budget_exceeded = false;  // once set, pcall cannot swallow the error
+  bool budget_exceeded = false;  // once set, pcall cannot swallow the error and no message
+                                 // handler runs script code (handlers run with hooks off)
+  const char* stop_reason = "";  // what exceeded: instruction budget, callback or session time
+  // wall-clock limits: per entry into Lua and summed over the state's life (the session)
+  double entry_limit_s = 0.0;
+  double total_limit_s = 0.0;
+  double total_used_s = 0.0;     // s of completed entries
+  std::chrono::steady_clock::time_point entry_start{};
+  bool in_entry = false;
   double time = 0.0;             // s, for trocar.time()
   std::string library_dir;
   std::string where;             // chunk being run, for memory-limit messages
@@ -59,27 +73,68 @@ Sandbox::Alloc* runtime(lua_State* L) {
   return static_cast<Sandbox::Alloc*>(ud);
 }
 
+double entry_seconds(const Sandbox::Alloc& a) {
+  if (!a.in_entry) return 0.0;
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - a.entry_start).count();
+}
+
+// true (with a->stop_reason set) once this entry must stop
+bool over_limits(Sandbox::Alloc* a) {
+  if (a->budget_exceeded) return true;
+  if (a->executed > a->budget) {
+    a->stop_reason = "instruction budget";
+  } else {
+    const double t = entry_seconds(*a);
+    if (a->entry_limit_s > 0 && t > a->entry_limit_s)
+      a->stop_reason = "time limit per callback";
+    else if (a->total_limit_s > 0 && a->total_used_s + t > a->total_limit_s)
+      a->stop_reason = "time limit per session";
+    else
+      return false;
+  }
+  a->budget_exceeded = true;
+  return true;
+}
+
+// Raises the stop error. The hook runs with hooks off, and so does any message handler the error
+// reaches from here: sb_xpcall's handler wrapper and message_handler therefore never run script
+// code once budget_exceeded is set (otherwise a handler could loop forever unobserved).
+int raise_stop(lua_State* L, Sandbox::Alloc* a) {
+  const bool budget = std::strcmp(a->stop_reason, "instruction budget") == 0;
+  lua_Debug here;
+  if (lua_getstack(L, 0, &here) && lua_getinfo(L, "Sl", &here) && here.currentline > 0) {
+    if (budget)
+      lua_pushfstring(L, "%s:%d: instruction budget of %I instructions exceeded (runaway loop?)",
+                      here.short_src, here.currentline, static_cast<lua_Integer>(a->budget));
+    else
+      lua_pushfstring(L, "%s:%d: %s of %f s exceeded (runaway script?)", here.short_src,
+                      here.currentline, a->stop_reason,
+                      std::strcmp(a->stop_reason, "time limit per callback") == 0 ? a->entry_limit_s
+                                                                                   : a->total_limit_s);
+  } else if (budget) {
+    lua_pushfstring(L, "instruction budget of %I instructions exceeded (runaway loop?)",
+                    static_cast<lua_Integer>(a->budget));
+  } else {
+    lua_pushfstring(L, "%s exceeded (runaway script?)", a->stop_reason);
+  }
+  return lua_error(L);
+}
+
 void budget_hook(lua_State* L, lua_Debug* ar) {
   (void)ar;
   Sandbox::Alloc* a = runtime(L);
   a->executed += kHookInterval;
-  if (a->executed <= a->budget && !a->budget_exceeded) return;
-  a->budget_exceeded = true;
-  lua_Debug here;
-  if (lua_getstack(L, 0, &here) && lua_getinfo(L, "Sl", &here) && here.currentline > 0) {
-    lua_pushfstring(L, "%s:%d: instruction budget of %I instructions exceeded (runaway loop?)",
-                    here.short_src, here.currentline, static_cast<lua_Integer>(a->budget));
-  } else {
-    lua_pushfstring(L, "instruction budget of %I instructions exceeded (runaway loop?)",
-                    static_cast<lua_Integer>(a->budget));
-  }
-  lua_error(L);
+  if (!over_limits(a)) return;
+  raise_stop(L, a);
 }
 
 // message handler: turn non-string errors into strings (no traceback: authors read file:line)
 int message_handler(lua_State* L) {
   if (lua_type(L, 1) == LUA_TSTRING) return 1;
-  if (luaL_callmeta(L, 1, "__tostring") && lua_type(L, -1) == LUA_TSTRING) return 1;
+  // a __tostring is script code: not after a stop (hooks may be off here)
+  if (!runtime(L)->budget_exceeded && luaL_callmeta(L, 1, "__tostring") &&
+      lua_type(L, -1) == LUA_TSTRING)
+    return 1;
   lua_pushfstring(L, "(error object is a %s value)", luaL_typename(L, 1));
   return 1;
 }
@@ -135,9 +190,24 @@ int sb_pcall(lua_State* L) {
   return finish_pcall(L, status, base);
 }
 
+// xpcall's message handler around the script's: after a budget or memory stop the error passes
+// through untouched (the script's handler would run with hooks off, beyond any budget); otherwise
+// the script's handler runs as usual, under the budget.
+int guarded_handler(lua_State* L) {
+  Sandbox::Alloc* a = runtime(L);
+  if (a->budget_exceeded || a->memory_exceeded) return 1;  // the error object as it is
+  lua_pushvalue(L, lua_upvalueindex(1));
+  lua_insert(L, 1);
+  lua_call(L, lua_gettop(L) - 1, 1);
+  return 1;
+}
+
 int sb_xpcall(lua_State* L) {
   const int n = lua_gettop(L);
   luaL_checktype(L, 2, LUA_TFUNCTION);
+  lua_pushvalue(L, 2);
+  lua_pushcclosure(L, guarded_handler, 1);
+  lua_replace(L, 2);    // wrapped handler at 2
   lua_pushvalue(L, 1);  // function
   lua_copy(L, 2, 1);    // handler at 1
   lua_replace(L, 2);    // function at 2
@@ -224,17 +294,20 @@ int sb_require(lua_State* L) {
   luaL_gsub(L, name, ".", "/");
   const char* rel = lua_tostring(L, -1);
   const char* path = lua_pushfstring(L, "%s/%s.lua", a->library_dir.c_str(), rel);
-  FILE* f = std::fopen(path, "rb");
-  if (!f)
+  // a regular file within the script size cap (no C++ objects alive across the Lua errors below)
+  struct stat st {};
+  if (::stat(path, &st) != 0)
     return luaL_error(L, "module '%s' not found in the scenario library (%s)", name, path);
-  std::fseek(f, 0, SEEK_END);
-  const long size = std::ftell(f);
-  std::fclose(f);
-  if (size < 0) return luaL_error(L, "module '%s': cannot read %s", name, path);
-  char* buf = static_cast<char*>(lua_newuserdatauv(L, static_cast<std::size_t>(size) + 1, 0));
-  f = std::fopen(path, "rb");
+  if (!S_ISREG(st.st_mode))
+    return luaL_error(L, "module '%s': %s is not a regular file", name, path);
+  if (st.st_size < 0 || static_cast<unsigned long long>(st.st_size) > kMaxScriptBytes)
+    return luaL_error(L, "module '%s': %s is larger than the %d MiB limit for Lua files", name, path,
+                      static_cast<int>(kMaxScriptBytes >> 20));
+  const std::size_t size = static_cast<std::size_t>(st.st_size);
+  char* buf = static_cast<char*>(lua_newuserdatauv(L, size + 1, 0));
+  FILE* f = std::fopen(path, "rb");
   if (!f) return luaL_error(L, "module '%s': cannot read %s", name, path);
-  const std::size_t got = std::fread(buf, 1, static_cast<std::size_t>(size), f);
+  const std::size_t got = std::fread(buf, 1, size, f);
   std::fclose(f);
   const char* chunkname = lua_pushfstring(L, "@%s", path);
   if (luaL_loadbufferx(L, buf, got, chunkname, "t") != LUA_OK) return lua_error(L);
@@ -251,6 +324,111 @@ int sb_require(lua_State* L) {
   lua_pushvalue(L, -1);
   lua_setfield(L, cache, name);
   return 1;
+}
+
+// ---- the string library: C work charged to the budget, pattern cost bounded ----
+
+constexpr double kMaxPatternWork = 1e9;  // estimated backtracking steps a pattern call may take
+
+// backtracking quantifiers (* + - ?) outside %-escapes and [sets]
+int pattern_quantifiers(const char* p, std::size_t n) {
+  int q = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const char c = p[i];
+    if (c == '%') {
+      ++i;
+      continue;
+    }
+    if (c == '[') {
+      ++i;
+      if (i < n && p[i] == '^') ++i;
+      if (i < n && p[i] == ']') ++i;
+      while (i < n && p[i] != ']') {
+        if (p[i] == '%') ++i;
+        ++i;
+      }
+      continue;
+    }
+    if ((c == '*' || c == '+' || c == '-' || c == '?') && i > 0) ++q;
+  }
+  return q;
+}
+
+// string.find / match / gmatch / gsub: upvalue 1 the library function; charges the subject length
+// and refuses a pattern whose worst-case backtracking on this subject is out of reach
+int sb_string_pattern(lua_State* L) {
+  std::size_t ls = 0, lp = 0;
+  const char* subject = luaL_checklstring(L, 1, &ls);
+  (void)subject;
+  const char* pattern = luaL_checklstring(L, 2, &lp);
+  const bool plain = lua_toboolean(L, lua_upvalueindex(2)) && lua_toboolean(L, 4);
+  charge_instructions(L, static_cast<std::int64_t>((ls + lp) / 4));
+  if (!plain) {
+    const int q = pattern_quantifiers(pattern, lp);
+    double work = 1.0;
+    for (int i = 0; i < q && work <= kMaxPatternWork; ++i) work *= static_cast<double>(ls) + 1.0;
+    if (q > 1 && work > kMaxPatternWork)
+      return luaL_error(L, "pattern with %d repetition items is too costly for a %I-byte subject "
+                           "(match smaller pieces)", q, static_cast<lua_Integer>(ls));
+  }
+  lua_pushvalue(L, lua_upvalueindex(1));
+  lua_insert(L, 1);
+  lua_call(L, lua_gettop(L) - 1, LUA_MULTRET);
+  return lua_gettop(L);
+}
+
+// string.rep: the result's length charged before it is built
+int sb_string_rep(lua_State* L) {
+  std::size_t l = 0, lsep = 0;
+  luaL_checklstring(L, 1, &l);
+  const lua_Integer n = luaL_checkinteger(L, 2);
+  luaL_optlstring(L, 3, "", &lsep);
+  if (n > 0) {
+    const double total = (static_cast<double>(l) + static_cast<double>(lsep)) * static_cast<double>(n);
+    charge_instructions(L, total > 1e15 ? static_cast<std::int64_t>(1e15) : static_cast<std::int64_t>(total / 16));
+  }
+  lua_pushvalue(L, lua_upvalueindex(1));
+  lua_insert(L, 1);
+  lua_call(L, lua_gettop(L) - 1, 1);
+  return 1;
+}
+
+int sb_readonly(lua_State* L) {
+  return luaL_error(L, "the string library is read-only in scenarios");
+}
+
+void protect_string_library(lua_State* L) {
+  lua_getglobal(L, "string");
+  const int lib = lua_gettop(L);
+  for (const char* fn : {"find", "match", "gmatch", "gsub"}) {
+    lua_getfield(L, lib, fn);
+    lua_pushboolean(L, std::strcmp(fn, "find") == 0);  // find has a `plain` argument
+    lua_pushcclosure(L, sb_string_pattern, 2);
+    lua_setfield(L, lib, fn);
+  }
+  lua_getfield(L, lib, "rep");
+  lua_pushcclosure(L, sb_string_rep, 1);
+  lua_setfield(L, lib, "rep");
+  // the string metatable: hidden from getmetatable, so a scenario cannot replace __index
+  lua_pushliteral(L, "");
+  if (lua_getmetatable(L, -1)) {
+    lua_pushboolean(L, 0);
+    lua_setfield(L, -2, "__metatable");
+    lua_pop(L, 1);
+  }
+  lua_pop(L, 1);
+  // the global `string`: a read-only view of the library
+  lua_newtable(L);
+  lua_newtable(L);
+  lua_pushvalue(L, lib);
+  lua_setfield(L, -2, "__index");
+  lua_pushcfunction(L, sb_readonly);
+  lua_setfield(L, -2, "__newindex");
+  lua_pushboolean(L, 0);
+  lua_setfield(L, -2, "__metatable");
+  lua_setmetatable(L, -2);
+  lua_setglobal(L, "string");
+  lua_pop(L, 1);
 }
 
 void open_safe_libraries(lua_State* L) {
@@ -290,6 +468,7 @@ void open_safe_libraries(lua_State* L) {
 
   lua_newtable(L);
   lua_setfield(L, LUA_REGISTRYINDEX, "trocar.modules");
+  protect_string_library(L);
 }
 
 }  // namespace
@@ -305,6 +484,8 @@ Sandbox::Sandbox(SandboxLimits limits, std::string library_dir)
   alloc_->owner = this;
   alloc_->limit = limits_.memory_bytes;
   alloc_->budget = limits_.instruction_budget;
+  alloc_->entry_limit_s = limits_.callback_seconds;
+  alloc_->total_limit_s = limits_.session_seconds;
   alloc_->library_dir = library_dir_;
   alloc_->unlimited = true;  // the libraries themselves always fit
   L_ = lua_newstate(limited_alloc, alloc_.get());
@@ -323,6 +504,15 @@ Sandbox::~Sandbox() {
 }
 
 std::size_t Sandbox::memory_used() const { return alloc_->used; }
+double Sandbox::script_seconds() const { return alloc_->total_used_s; }
+
+void charge_instructions(lua_State* L, std::int64_t n) {
+  void* ud = nullptr;
+  if (lua_getallocf(L, &ud) != limited_alloc || n <= 0) return;
+  auto* a = static_cast<Sandbox::Alloc*>(ud);
+  a->executed = n > a->budget ? a->budget + 1 : a->executed + n;
+  if (over_limits(a)) raise_stop(L, a);
+}
 std::size_t Sandbox::memory_peak() const { return alloc_->peak; }
 void Sandbox::set_unlimited_memory(bool unlimited) { alloc_->unlimited = unlimited; }
 void Sandbox::set_time(double seconds) { alloc_->time = seconds; }
@@ -357,14 +547,9 @@ Result<void> Sandbox::finish_load(int status, int nresults) {
 
 Result<void> Sandbox::run_file(const std::string& path, int nresults, const std::string& display) {
   if (!L_) return make_error(path, "could not create a Lua state");
-  FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) return make_error(display.empty() ? path : display, "cannot open file");
-  std::string code;
-  char buf[4096];
-  std::size_t n = 0;
-  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) code.append(buf, n);
-  std::fclose(f);
-  return run_string(code, display.empty() ? path : display, nresults);
+  auto code = read_input_file(path, kMaxScriptBytes, "Lua file");
+  if (!code.ok()) return make_error(display.empty() ? path : display, code.error().message());
+  return run_string(code.value(), display.empty() ? path : display, nresults);
 }
 
 Result<void> Sandbox::run_string(const std::string& code, const std::string& chunk_name,
@@ -380,14 +565,24 @@ Result<void> Sandbox::run_string(const std::string& code, const std::string& chu
 }
 
 Result<void> Sandbox::call(int nargs, int nresults, const std::string& context) {
-  // fresh budget for this entry
-  alloc_->executed = 0;
-  alloc_->budget_exceeded = false;
-  alloc_->memory_exceeded = false;
+  // fresh budget and clock for this entry (a nested entry shares its caller's)
+  const bool outer = !alloc_->in_entry;
+  if (outer) {
+    alloc_->executed = 0;
+    alloc_->budget_exceeded = false;
+    alloc_->memory_exceeded = false;
+    alloc_->stop_reason = "";
+    alloc_->in_entry = true;
+    alloc_->entry_start = std::chrono::steady_clock::now();
+  }
   const int fn = lua_gettop(L_) - nargs;
   lua_pushcfunction(L_, message_handler);
   lua_insert(L_, fn);
   const int status = lua_pcall(L_, nargs, nresults, fn);
+  if (outer) {
+    alloc_->total_used_s += entry_seconds(*alloc_);
+    alloc_->in_entry = false;
+  }
   if (status == LUA_OK) {
     lua_remove(L_, fn);
     return {};

@@ -5,9 +5,12 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <new>
 #include <sstream>
+#include <stdexcept>
 
 #include "scenario_internal.h"
+#include "trocar/input_file.h"
 #include "trocar/lua/schema.h"
 
 namespace trocar::lua {
@@ -298,24 +301,48 @@ LoadResult load_impl(const std::string& code, const std::string& chunk_name,
 
 }  // namespace
 
-LoadResult load_scenario(const std::string& path, const LoadOptions& options) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
+namespace {
+
+// out-of-memory anywhere in loading (a lattice too large for this machine, a huge mesh) is a
+// content error, never an abort
+template <typename Fn>
+LoadResult guarded(const std::string& where, Fn&& fn) {
+  try {
+    return fn();
+  } catch (const std::bad_alloc&) {
     LoadResult out;
-    out.problems.push_back({path, 0, "cannot open scenario file"});
+    out.problems.push_back({where, 0, "not enough memory to load the scenario (a tissue or mesh too "
+                                      "large for this machine?)"});
+    return out;
+  } catch (const std::length_error&) {
+    LoadResult out;
+    out.problems.push_back({where, 0, "a tissue or mesh is too large to build"});
     return out;
   }
-  std::stringstream ss;
-  ss << in.rdbuf();
-  LoadResult r = load_impl(ss.str(), path, path, options);
-  if (r.scenario) r.scenario->path = path;
-  return r;
+}
+
+}  // namespace
+
+LoadResult load_scenario(const std::string& path, const LoadOptions& options) {
+  return guarded(path, [&] {
+    auto code = read_input_file(path, kMaxScriptBytes, "scenario file");
+    if (!code.ok()) {
+      LoadResult out;
+      out.problems.push_back({path, 0, code.error().what});
+      return out;
+    }
+    LoadResult r = load_impl(code.value(), path, path, options);
+    if (r.scenario) r.scenario->path = path;
+    return r;
+  });
 }
 
 LoadResult load_scenario_string(const std::string& code, const std::string& chunk_name,
                                 const LoadOptions& options) {
-  return load_impl(code, chunk_name, options.data_root.empty() ? chunk_name : options.data_root + "/x",
-                   options);
+  return guarded(chunk_name, [&] {
+    return load_impl(code, chunk_name,
+                     options.data_root.empty() ? chunk_name : options.data_root + "/x", options);
+  });
 }
 
 }  // namespace trocar::lua

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "asset_paths.h"
 #include "scenario_internal.h"
+#include "trocar/input_file.h"
 
 namespace trocar::lua::detail {
 
@@ -198,11 +200,13 @@ void read_procedure(lua_State* L, const std::vector<Decl>& decls, const SceneCon
     if (r.has("csv")) {
       namespace fs = std::filesystem;
       const std::string rel = r.string("csv");
-      fs::path p = fs::path(ctx.scenario_dir) / rel;
-      std::error_code ec;
-      if (!fs::is_regular_file(p, ec))
-        r.problem(r.what() + ": csv file '" + rel + "' not found (relative to the scenario file)");
-      td.csv = p.generic_string();
+      // confined to the scenario's folder tree and the data folder (asset_paths.h)
+      auto resolved = resolve_asset_path(rel, ctx.scenario_dir, ctx.scenario_dir, ctx.data_root,
+                                         kMaxCsvBytes, "csv file");
+      if (!resolved.ok())
+        r.problem(r.what() + ": " + resolved.error().message() + " (paths are relative to the scenario file)");
+      else
+        td.csv = resolved.value();
     }
     if (int t = r.push_table("keys")) {
       double last_t = -1.0;

@@ -1,7 +1,9 @@
 // A tissue's geometry: a mesh file or one of the builders (chain, grid, equilateral, cubic, bcc).
 #include <filesystem>
 
+#include "asset_paths.h"
 #include "scene_readers.h"
+#include "trocar/input_file.h"
 #include "trocar/mesh_builders.h"
 #include "trocar/mesh_io.h"
 
@@ -40,12 +42,14 @@ bool build_geometry(const DeclReader& r, const SceneContext& ctx, std::vector<Pr
   if (r.has("mesh")) {
     namespace fs = std::filesystem;
     const std::string rel = r.string("mesh");
-    const fs::path full = fs::path(ctx.data_root) / rel;
-    std::error_code ec;
-    if (rel.empty() || !fs::is_regular_file(full, ec)) {
-      r.problem(what + ": mesh file '" + rel + "' not found (paths are relative to the data folder)");
+    // confined to the scenario's folder tree and the data folder (asset_paths.h)
+    auto resolved = resolve_asset_path(rel, ctx.data_root, ctx.scenario_dir, ctx.data_root,
+                                       kMaxMeshBytes, "mesh file");
+    if (!resolved.ok()) {
+      r.problem(what + ": " + resolved.error().message() + " (paths are relative to the data folder)");
       return false;
     }
+    const fs::path full = resolved.value();
     const double scale = r.positive("scale", 1.0);
     if (!ctx.build_models) return false;
     if (full.extension() == ".msh") {

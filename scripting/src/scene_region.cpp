@@ -1,4 +1,6 @@
 // region "name" { tissue =, box = | sphere = | nodes =, tip_tolerance =, cover_radius = }
+#include <limits>
+
 #include "scene_readers.h"
 
 namespace trocar::lua::detail {
@@ -35,8 +37,11 @@ void read_region(ScenePass& p, const Decl& d) {
     const int n = array_length(L, t);
     for (int i = 1; i <= n; ++i) {
       lua_rawgeti(L, t, i);
-      if (!lua_isinteger(L, -1) || lua_tointeger(L, -1) < 1)
-        r.problem(r.what() + ": nodes[" + std::to_string(i) + "] must be a node number >= 1");
+      // range-checked as a 64-bit Lua integer before it is narrowed to a node index
+      if (!lua_isinteger(L, -1) || lua_tointeger(L, -1) < 1 ||
+          lua_tointeger(L, -1) > std::numeric_limits<std::int32_t>::max())
+        r.problem(r.what() + ": nodes[" + std::to_string(i) + "] must be a node number in [1, " +
+                  std::to_string(std::numeric_limits<std::int32_t>::max()) + "]");
       else
         rd.nodes.push_back(static_cast<std::int32_t>(lua_tointeger(L, -1) - 1));
       lua_pop(L, 1);

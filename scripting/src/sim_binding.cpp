@@ -14,6 +14,7 @@
 #include "trocar/json_writer.h"
 #include "trocar/lua/event_kinds.h"
 #include "trocar/lua/procedure.h"
+#include "trocar/lua/sandbox.h"
 #include "trocar/lua/schema.h"
 
 namespace trocar::lua::detail {
@@ -27,6 +28,12 @@ void set_runner(lua_State* L, ProcedureRunner* runner) {
 }
 
 namespace {
+
+// bounds on what a script can push through sim.* (docs/security.md)
+constexpr std::size_t kMaxEmitKeys = 64;
+constexpr std::size_t kMaxEmitBytes = 8192;          // payload keys and values, roughly as JSON
+constexpr std::size_t kMaxEmitsPerSession = 100000;  // events a script may emit in one session
+constexpr std::size_t kMaxMessageBytes = 2048;       // sim.hint / sim.fail text
 
 ProcedureRunner* runner_or_error(lua_State* L, const char* fn) {
   lua_getfield(L, LUA_REGISTRYINDEX, kRunnerKey);
@@ -254,17 +261,33 @@ int sim_emit(lua_State* L) {
   if (std::strlen(type) == 0 || std::strlen(type) > 31)
     return luaL_error(L, "sim.emit: event type must be 1 to 31 characters");
   const bool has_payload = lua_type(L, 2) == LUA_TTABLE;
-  // pass 1: validate (may raise errors; nothing to clean up)
+  // pass 1: validate and bound the size (may raise errors; nothing to clean up); the work is
+  // charged to the script's instruction budget
   if (has_payload) {
+    std::size_t keys = 0, bytes = 0;
     lua_pushnil(L);
     while (lua_next(L, 2) != 0) {
       const int vt = lua_type(L, -1);
       if (lua_type(L, -2) != LUA_TSTRING) return luaL_error(L, "sim.emit: payload keys must be strings");
       if (vt != LUA_TNUMBER && vt != LUA_TBOOLEAN && vt != LUA_TSTRING)
         return luaL_error(L, "sim.emit: payload values must be numbers, strings or booleans");
+      bytes += lua_rawlen(L, -2) + (vt == LUA_TSTRING ? lua_rawlen(L, -1) : 24) + 4;
+      if (++keys > kMaxEmitKeys)
+        return luaL_error(L, "sim.emit: a payload may have at most %d keys", static_cast<int>(kMaxEmitKeys));
+      if (bytes > kMaxEmitBytes)
+        return luaL_error(L, "sim.emit: the payload is larger than the limit of %d bytes",
+                          static_cast<int>(kMaxEmitBytes));
       lua_pop(L, 1);
     }
+    charge_instructions(L, static_cast<std::int64_t>(keys * 16 + bytes));
   }
+  lua_getfield(L, LUA_REGISTRYINDEX, "trocar.emits");
+  const lua_Integer emitted = lua_tointeger(L, -1);
+  lua_pop(L, 1);
+  if (emitted >= static_cast<lua_Integer>(kMaxEmitsPerSession))
+    return luaL_error(L, "sim.emit: more than %d events in one session", static_cast<int>(kMaxEmitsPerSession));
+  lua_pushinteger(L, emitted + 1);
+  lua_setfield(L, LUA_REGISTRYINDEX, "trocar.emits");
   // pass 2: build the JSON text; raw reads only, so no Lua error can interrupt the std::string
   {
     std::string text;
@@ -293,15 +316,25 @@ int sim_emit(lua_State* L) {
   return 0;
 }
 
+// a message argument of sim.hint / sim.fail, bounded
+const char* message_arg(lua_State* L, int idx, const char* fn) {
+  std::size_t len = 0;
+  const char* s = luaL_checklstring(L, idx, &len);
+  if (len > kMaxMessageBytes)
+    luaL_error(L, "sim.%s: the message is longer than %d bytes", fn, static_cast<int>(kMaxMessageBytes));
+  charge_instructions(L, static_cast<std::int64_t>(len));
+  return s;
+}
+
 int sim_hint(lua_State* L) {
   ProcedureRunner* runner = runner_or_error(L, "hint");
-  runner->show_hint(luaL_checkstring(L, 1));
+  runner->show_hint(message_arg(L, 1, "hint"));
   return 0;
 }
 
 int sim_fail(lua_State* L) {
   ProcedureRunner* runner = runner_or_error(L, "fail");
-  runner->request_failure(luaL_checkstring(L, 1), lua_toboolean(L, 2) != 0);
+  runner->request_failure(message_arg(L, 1, "fail"), lua_toboolean(L, 2) != 0);
   return 0;
 }
 

@@ -153,7 +153,7 @@ TEST_CASE("gmsh: scale converts file units to metres", "[mesh][gmsh]") {
 }
 
 TEST_CASE("gmsh error: missing file", "[mesh][gmsh][errors]") {
-  CHECK_THAT(gmsh_error("does_not_exist.msh"), Catch::Contains("does_not_exist.msh") && Catch::Contains("cannot open"));
+  CHECK_THAT(gmsh_error("does_not_exist.msh"), Catch::Contains("does_not_exist.msh") && Catch::Contains("not found"));
 }
 TEST_CASE("gmsh error: not a .msh file", "[mesh][gmsh][errors]") {
   CHECK_THAT(gmsh_error("not_msh.msh"), Catch::Contains("not_msh.msh:1: ") && Catch::Contains("not a Gmsh .msh file"));
@@ -183,7 +183,8 @@ TEST_CASE("gmsh error: NaN coordinate", "[mesh][gmsh][errors]") {
 }
 TEST_CASE("gmsh error: malformed number", "[mesh][gmsh][errors]") {
   CHECK_THAT(gmsh_error("bad_number.msh"),
-             Catch::Contains("bad_number.msh:13: ") && Catch::Contains("expected a number") && Catch::Contains("'1x'"));
+             Catch::Contains("bad_number.msh:13: ") && Catch::Contains("expected a number") &&
+                 !Catch::Contains("'1x'"));
 }
 TEST_CASE("gmsh error: inverted tetrahedron", "[mesh][gmsh][errors]") {
   CHECK_THAT(gmsh_error("inverted_tet.msh"),

@@ -19,6 +19,8 @@
 #include <unordered_map>
 #include <vector>
 
+#include "mesh_common.h"
+#include "trocar/input_file.h"
 #include "trocar/mesh_builders.h"
 #include "trocar/mesh_io.h"
 
@@ -28,9 +30,12 @@ namespace {
 
 constexpr int kTriangle = 2;  // Gmsh element type: 3-node triangle
 constexpr int kTet = 4;       // Gmsh element type: 4-node tetrahedron
+constexpr double kMaxCoordinate = 1e6;  // m; a larger |coordinate| is a unit or scale mistake (and
+                                        // its lengths cubed would overflow the volume check)
 
 class Reader {
  public:
+  static constexpr std::size_t kMaxTokens = 64;
   Reader(std::string path, std::istream& in) : path_(std::move(path)), in_(in) {}
 
   /// Next line (without trailing CR), split into whitespace-separated tokens. False at EOF.
@@ -45,6 +50,9 @@ class Reader {
       if (b == std::string_view::npos) break;
       rest.remove_prefix(b);
       const std::size_t e = rest.find_first_of(" \t");
+      // no line of the format has more than a dozen values: past kMaxTokens the count is only
+      // reported as too many (bounded memory for a hostile line)
+      if (tokens_.size() > kMaxTokens) break;
       tokens_.push_back(rest.substr(0, e));
       if (e == std::string_view::npos) break;
       rest.remove_prefix(e);
@@ -79,7 +87,9 @@ class Reader {
     const std::string_view t = tokens_[i];
     const auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
     if (ec != std::errc() || p != t.data() + t.size()) {
-      return error(std::string("expected an integer ") + what + ", got '" + std::string(t) + "'");
+      // the token itself is not quoted: error messages never echo file contents
+      return error(std::string("expected an integer ") + what +
+                   (ec == std::errc::result_out_of_range ? " (out of the 64-bit range)" : ""));
     }
     return v;
   }
@@ -89,7 +99,8 @@ class Reader {
     const std::string_view t = tokens_[i];
     const auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
     if (ec != std::errc() || p != t.data() + t.size()) {
-      return error(std::string("expected a number for ") + what + ", got '" + std::string(t) + "'");
+      return error(std::string("expected a number for ") + what +
+                   (ec == std::errc::result_out_of_range ? " (out of the double range)" : ""));
     }
     return v;
   }
@@ -127,22 +138,23 @@ struct RawMesh {
 Result<void> read_format(Reader& r) {
   if (auto e = r.next_nonempty("expected $MeshFormat"); !e) return e;
   if (r.line() != "$MeshFormat") {
-    return r.error("not a Gmsh .msh file (the first line is '" + r.line().substr(0, 40) +
-                   "', expected $MeshFormat)");
+    return r.error("not a Gmsh .msh file (the first line is not $MeshFormat)");
   }
   if (auto e = r.next_nonempty("in $MeshFormat"); !e) return e;
   if (r.tokens().size() < 3) return r.error("$MeshFormat line must be 'version file-type data-size'");
-  const std::string version(r.tokens()[0]);
-  if (version != "4.1") {
-    return r.error("unsupported .msh version " + version +
+  if (r.tokens()[0] != "4.1") {
+    // the version is named only when it looks like one (messages never echo other file contents)
+    const std::string_view v = r.tokens()[0];
+    const bool numeric = v.size() <= 8 && v.find_first_not_of("0123456789.") == std::string_view::npos;
+    return r.error("unsupported .msh version" + (numeric ? " " + std::string(v) : std::string()) +
                    " (only 4.1 is read; re-export with 'gmsh ... -format msh41')");
   }
   if (r.tokens()[1] != "0") {
-    return r.error("binary .msh files are not supported (file-type " + std::string(r.tokens()[1]) +
-                   "); write ASCII with 'gmsh ... -format msh41' and without -bin");
+    return r.error("binary .msh files are not supported (file-type is not 0); write ASCII with "
+                   "'gmsh ... -format msh41' and without -bin");
   }
   if (auto e = r.next_nonempty("expected $EndMeshFormat"); !e) return e;
-  if (r.line() != "$EndMeshFormat") return r.error("expected $EndMeshFormat, got '" + r.line() + "'");
+  if (r.line() != "$EndMeshFormat") return r.error("expected $EndMeshFormat");
   return {};
 }
 
@@ -151,8 +163,7 @@ Result<void> read_end(Reader& r, const std::string& section) {
   const std::string end = "$End" + section.substr(1);
   if (auto e = r.next_nonempty("expected " + end); !e) return e;
   if (r.line() != end) {
-    return r.error("expected " + end + " (more entries than the section header announced?), got '" +
-                   r.line().substr(0, 40) + "'");
+    return r.error("expected " + end + " (more entries than the section header announced?)");
   }
   return {};
 }
@@ -167,6 +178,10 @@ Result<void> read_nodes(Reader& r, RawMesh& m, double scale) {
   auto nnodes = r.integer(1, "numNodes");
   if (!nnodes) return nnodes.error();
   if (*nblocks < 0 || *nnodes < 0) return r.error("negative count in $Nodes header");
+  // every node takes two lines: a count beyond the file's lines (or the memory estimate) is refused
+  // before anything is allocated
+  if (auto e = mesh_detail::check_memory_estimate(r.path(), *nnodes); !e) return r.error(e.error().what);
+  if (*nblocks > *nnodes) return r.error("$Nodes header announces more entity blocks than nodes");
   std::int64_t read = 0;
   for (std::int64_t b = 0; b < *nblocks; ++b) {
     if (auto e = r.next_nonempty("in $Nodes: expected an entity block header"); !e) return e;
@@ -181,7 +196,7 @@ Result<void> read_nodes(Reader& r, RawMesh& m, double scale) {
     if (!parametric) return parametric.error();
     auto count = r.integer(3, "numNodesInBlock");
     if (!count) return count.error();
-    if (*count < 0 || read + *count > *nnodes) {
+    if (*count < 0 || *count > *nnodes - read) {  // by subtraction: no overflow
       return r.error("node block of " + std::to_string(*count) + " nodes exceeds the " +
                      std::to_string(*nnodes) + " announced in the $Nodes header");
     }
@@ -204,11 +219,18 @@ Result<void> read_nodes(Reader& r, RawMesh& m, double scale) {
       for (int c = 0; c < 3; ++c) {
         auto v = r.real(static_cast<std::size_t>(c), "a node coordinate");
         if (!v) return v.error();
+        if (!std::isfinite(*v)) {
+          return r.error("node tag " + std::to_string(m.node_tag[first + static_cast<std::size_t>(i)]) +
+                         " has a NaN or infinite coordinate");
+        }
         p[c] = *v * scale;
       }
-      if (!is_finite(p)) {
-        return r.error("node tag " + std::to_string(m.node_tag[first + static_cast<std::size_t>(i)]) +
-                       " has a NaN or infinite coordinate");
+      for (int c = 0; c < 3; ++c) {
+        if (!(std::abs(p[c]) <= kMaxCoordinate)) {
+          return r.error("node tag " + std::to_string(m.node_tag[first + static_cast<std::size_t>(i)]) +
+                         " has a coordinate of " + std::to_string(p[c]) + " m after scaling, beyond the " +
+                         "+-1e6 m a mesh may span (wrong unit or scale?)");
+        }
       }
       m.node_pos.push_back(p);
     }
@@ -231,6 +253,7 @@ Result<void> read_elements(Reader& r, RawMesh& m) {
   auto nelem = r.integer(1, "numElements");
   if (!nelem) return nelem.error();
   if (*nblocks < 0 || *nelem < 0) return r.error("negative count in $Elements header");
+  if (*nblocks > *nelem) return r.error("$Elements header announces more entity blocks than elements");
   std::int64_t read = 0;
   for (std::int64_t b = 0; b < *nblocks; ++b) {
     if (auto e = r.next_nonempty("in $Elements: expected an entity block header"); !e) return e;
@@ -243,7 +266,7 @@ Result<void> read_elements(Reader& r, RawMesh& m) {
     if (!type) return type.error();
     auto count = r.integer(3, "numElementsInBlock");
     if (!count) return count.error();
-    if (*count < 0 || read + *count > *nelem) {
+    if (*count < 0 || *count > *nelem - read) {  // by subtraction: no overflow
       return r.error("element block of " + std::to_string(*count) + " elements exceeds the " +
                      std::to_string(*nelem) + " announced in the $Elements header");
     }
@@ -298,10 +321,8 @@ Result<VolumeMesh> load_gmsh(const std::string& path, double scale) {
   if (!(scale > 0.0) || !std::isfinite(scale)) {
     return make_error(path, "scale must be a finite positive factor, got " + std::to_string(scale));
   }
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    return make_error(path, "cannot open file (missing or not a regular file)");
-  }
+  // a regular file within the mesh size cap (a device or pipe would be read without end)
+  if (auto c = check_input_file(path, kMaxMeshBytes, "mesh file"); !c.ok()) return c.error();
   std::ifstream in(path);
   if (!in) return make_error(path, "cannot open file (unreadable)");
   Reader r(path, in);
@@ -316,7 +337,7 @@ Result<VolumeMesh> load_gmsh(const std::string& path, double scale) {
     } else if (r.line().starts_with("$") && !r.line().starts_with("$End")) {
       if (auto e = skip_section(r); !e) return e.error();
     } else {
-      return r.error("unexpected line outside any section: '" + r.line().substr(0, 40) + "'");
+      return r.error("unexpected line outside any section");
     }
   }
   if (!raw.have_nodes) return make_error(path, "no $Nodes section");

@@ -50,6 +50,14 @@ Result<void> check_counts(const std::string& where, std::int64_t nodes_total,
                           std::initializer_list<std::int32_t> counts, std::int32_t minimum);
 Result<void> check_spacing(const std::string& where, const char* field, double value);
 
+/// Bytes one tissue node costs at run time, as an upper estimate: model, state, guard rollback
+/// copies, ~14 springs with their parameters, contact and solver scratch (docs/security.md).
+inline constexpr std::int64_t kTissueBytesPerNode = 4096;
+/// Bytes one tissue may take: half the physical memory, at most 8 GiB.
+std::int64_t tissue_memory_budget();
+/// Fails (before anything is allocated) when `nodes_total` nodes exceed tissue_memory_budget().
+Result<void> check_memory_estimate(const std::string& where, std::int64_t nodes_total);
+
 std::string node_list(std::initializer_list<std::int32_t> ids);
 
 }  // namespace trocar::mesh_detail

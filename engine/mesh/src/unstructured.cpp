@@ -1,5 +1,8 @@
 // Unstructured mesh builders (triangle and tet meshes from a loader or a caller) and the checks they
 // share with the loaders: coincident nodes, degenerate elements, non-manifold edges and faces.
+#include <unistd.h>
+
+#include <cstdio>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -72,6 +75,29 @@ Result<void> check_counts(const std::string& where, std::int64_t nodes_total,
   // Every builder creates at most ~14 springs per node; keep spring indices in int32 as well.
   if (nodes_total > std::numeric_limits<std::int32_t>::max() / 16) {
     return make_error(where, "too many nodes (" + std::to_string(nodes_total) + ")");
+  }
+  return check_memory_estimate(where, nodes_total);
+}
+
+std::int64_t tissue_memory_budget() {
+  constexpr std::int64_t kCap = std::int64_t{8} << 30;  // never more than 8 GiB for one tissue
+  const long pages = ::sysconf(_SC_PHYS_PAGES);
+  const long page = ::sysconf(_SC_PAGE_SIZE);
+  if (pages <= 0 || page <= 0) return std::int64_t{2} << 30;
+  const std::int64_t half = static_cast<std::int64_t>(pages) / 2 * page;
+  return std::min(half, kCap);
+}
+
+Result<void> check_memory_estimate(const std::string& where, std::int64_t nodes_total) {
+  const std::int64_t budget = tissue_memory_budget();
+  if (nodes_total < 0 || nodes_total > budget / kTissueBytesPerNode) {
+    const double gib = static_cast<double>(nodes_total) * kTissueBytesPerNode / double(1 << 30);
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "%lld nodes would need about %.1f GiB (estimate), more than the %.1f GiB one tissue "
+                  "may use on this machine; use a coarser lattice or mesh",
+                  static_cast<long long>(nodes_total), gib, static_cast<double>(budget) / double(1 << 30));
+    return make_error(where, buf);
   }
   return {};
 }
@@ -204,6 +230,8 @@ Result<void> check_nodes(const std::vector<Vec3>& nodes, const std::string& wher
   if (nodes.size() > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max() / 16)) {
     return make_error(where, "too many nodes (" + std::to_string(nodes.size()) + ")");
   }
+  if (auto r = mesh_detail::check_memory_estimate(where, static_cast<std::int64_t>(nodes.size())); !r)
+    return r.error();
   for (std::size_t i = 0; i < nodes.size(); ++i) {
     if (!is_finite(nodes[i])) {
       return make_error(where, "node " + std::to_string(i) + " has a NaN or infinite coordinate");

@@ -9,7 +9,11 @@
 // Every entry into Lua (the scenario chunk, each callback) runs under an instruction budget counted
 // by a count hook, so a runaway loop stops with an error instead of hanging the session, and under
 // a memory limit enforced by the allocator, so a memory bomb stops with an error instead of taking
-// the process down. Errors come back as Result values whose message starts with "file:line:".
+// the process down. No script can escape the budget: message handlers (xpcall) run under it and
+// never after it fired, the C work of string functions and sim.* calls is charged to it, and
+// every entry also has a wall-clock limit, with a total over the state's life (one session).
+// The string metatable is protected (getmetatable("") returns false) and the `string` table is
+// read-only. Errors come back as Result values whose message starts with "file:line:".
 //
 // Threading: a Sandbox is used from one thread (the script thread), never the haptic thread.
 #pragma once
@@ -28,6 +32,8 @@ namespace trocar::lua {
 struct SandboxLimits {
   std::size_t memory_bytes = 64u << 20;          // bytes the whole state may hold
   std::int64_t instruction_budget = 20'000'000;  // VM instructions per entry into Lua
+  double callback_seconds = 5.0;                 // s of wall clock per entry into Lua (0 = none)
+  double session_seconds = 300.0;                // s of wall clock over all entries (0 = none)
 };
 
 class Sandbox {
@@ -57,6 +63,8 @@ class Sandbox {
   /// Calls the global function `name` without arguments (a convenience for hosts and tests).
   Result<void> call_global(const std::string& name, const std::string& context = "");
 
+  /// Wall-clock seconds spent in Lua so far (all entries).
+  double script_seconds() const;
   /// Bytes currently allocated by the state, and the peak.
   std::size_t memory_used() const;
   std::size_t memory_peak() const;
@@ -75,6 +83,11 @@ class Sandbox {
   std::unique_ptr<Alloc> alloc_;
   lua_State* L_ = nullptr;
 };
+
+/// Charges `n` instruction equivalents of C work (e.g. bytes a sim.* call handles) to the current
+/// entry's budget; raises the budget error (a Lua error) when it is exceeded. No-op on foreign
+/// states. Call only where a Lua error may be raised.
+void charge_instructions(lua_State* L, std::int64_t n);
 
 /// The sandbox that owns a state (set when the state is created); nullptr for foreign states.
 Sandbox* sandbox_of(lua_State* L);
