@@ -66,13 +66,18 @@ trocar_test_module(metrics   LIBS trocar_metrics)
 trocar_test_module(session   LIBS trocar_session)
 trocar_test_module(viewer    LIBS trocar_session_viewer)
 
+# fuzz targets for the decoders and the scenario loader, with a corpus run in CTest (own rules:
+# not Catch2, see tests/fuzz/fuzz.cmake and docs/security.md)
+include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz.cmake)
+
 # the build itself: the layer picture in docs/architecture.md, the headers, the installed package
 include(${CMAKE_CURRENT_SOURCE_DIR}/architecture/architecture_tests.cmake)
 
 # every folder under tests/ with *_test.cpp must be a module above (a new folder is not silently
 # skipped)
 file(GLOB _dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
-set(_known engine haptics world fem mesh param validation stress accuracy scripting metrics session viewer)
+set(_known engine haptics world fem mesh param validation stress accuracy scripting metrics session viewer
+           fuzz)
 foreach(_d ${_dirs})
   get_filename_component(_m ${_d} NAME)
   file(GLOB _t ${_d}/*_test.cpp)

@@ -137,7 +137,15 @@ struct Parser {
         case 't': out += '\t'; break;
         case 'u': {
           if (i + 4 > text.size()) return fail("short \\u escape");
-          const unsigned code = static_cast<unsigned>(std::strtoul(text.substr(i, 4).c_str(), nullptr, 16));
+          unsigned code = 0;
+          for (int k = 0; k < 4; ++k) {
+            const char h = text[i + static_cast<std::size_t>(k)];
+            const int d = h >= '0' && h <= '9' ? h - '0'
+                          : h >= 'a' && h <= 'f' ? h - 'a' + 10
+                          : h >= 'A' && h <= 'F' ? h - 'A' + 10 : -1;
+            if (d < 0) return fail("bad \\u escape");
+            code = code * 16 + static_cast<unsigned>(d);
+          }
           i += 4;
           // UTF-8 encode a BMP code point
           if (code < 0x80) {
@@ -207,12 +215,32 @@ struct Parser {
         return fail("expected ',' or '}'");
       }
     }
-    // number
-    const char* begin = text.c_str() + i;
-    char* end = nullptr;
-    const double d = std::strtod(begin, &end);
-    if (end == begin) return fail("unexpected character");
-    i += static_cast<std::size_t>(end - begin);
+    // number: the JSON grammar -?(0|[1-9]d*)(.d+)?([eE][+-]?d+)? checked first (strtod alone would
+    // take inf, nan, hex and leading spaces), and the value must be finite
+    const std::size_t start = i;
+    std::size_t j = i;
+    auto digits = [&] {
+      const std::size_t k = j;
+      while (j < text.size() && text[j] >= '0' && text[j] <= '9') ++j;
+      return j > k;
+    };
+    if (j < text.size() && text[j] == '-') ++j;
+    if (j < text.size() && text[j] == '0') ++j;
+    else if (!digits()) return fail("unexpected character");
+    if (j < text.size() && text[j] == '.') {
+      ++j;
+      if (!digits()) return fail("bad number");
+    }
+    if (j < text.size() && (text[j] == 'e' || text[j] == 'E')) {
+      ++j;
+      if (j < text.size() && (text[j] == '+' || text[j] == '-')) ++j;
+      if (!digits()) return fail("bad number");
+    }
+    if (j - start > 400) return fail("number too long");
+    const std::string num = text.substr(start, j - start);
+    const double d = std::strtod(num.c_str(), nullptr);
+    if (!std::isfinite(d)) return fail("number out of range");
+    i = j;
     out = Value(d);
     return true;
   }

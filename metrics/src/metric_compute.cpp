@@ -149,7 +149,7 @@ Result<MetricSettings> settings_from_json(const json::Value& v) {
   if (v["damage_event_type"].is_string()) s.damage_event_type = v["damage_event_type"].as_string();
   for (const auto& p : v["ports"].items()) {
     Port port;
-    port.instrument = static_cast<int>(p["instrument"].as_number());
+    port.instrument = p["instrument"].as_int(-1, -1, 255);
     port.position = json_vec(p["position"], {});
     s.ports.push_back(port);
   }

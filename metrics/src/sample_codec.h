@@ -36,12 +36,19 @@ inline void pack_samples(const ToolSample* s, std::size_t n, std::vector<unsigne
   }
 }
 
-/// Appends the block's samples to `out`; false if the blob length does not match `count`.
-inline bool unpack_samples(const void* data, std::size_t bytes, std::size_t count, double t0,
-                           int instrument, std::vector<ToolSample>& out) {
-  if (bytes != count * kPackedSampleBytes) return false;
+/// Appends the block's samples to `out`; false if the blob length does not match `count` or a
+/// column is out of range (a damaged or altered row). Checked by division, so an altered `count`
+/// cannot wrap the size check around; `count` and `instrument` come straight from the database
+/// columns (64-bit) and are range-checked before any narrowing.
+inline bool unpack_samples(const void* data, std::size_t bytes, std::int64_t count, double t0,
+                           std::int64_t instrument, std::vector<ToolSample>& out) {
+  if (count < 0 || instrument < 0 || instrument > 255) return false;
+  if (bytes % kPackedSampleBytes != 0 || bytes / kPackedSampleBytes != static_cast<std::uint64_t>(count))
+    return false;
+  if (count > 0 && data == nullptr) return false;
+  const auto n = static_cast<std::size_t>(count);
   const auto* p = static_cast<const unsigned char*>(data);
-  for (std::size_t i = 0; i < count; ++i) {
+  for (std::size_t i = 0; i < n; ++i) {
     float f[15];
     std::memcpy(f, p, sizeof f);
     ToolSample s;

@@ -111,10 +111,16 @@ Result<ScoringRules> rules_from_json(const json::Value& v, const std::string& wh
     MetricRule m;
     if (!o["metric"].is_string()) return make_error(where, "metrics[" + std::to_string(i) + "].metric: missing name");
     m.metric = o["metric"].as_string();
-    m.instrument = static_cast<int>(o["instrument"].as_number(-1));
+    const std::string at = "metrics[" + std::to_string(i) + "]";
+    if (!o["instrument"].is_null()) {
+      m.instrument = o["instrument"].as_int(-2, -1, 255);
+      if (m.instrument == -2) return make_error(where, at + ".instrument: must be an instrument index in [-1, 255]");
+    }
     m.benchmark = o["benchmark"].as_number(0);
     m.tolerance = o["tolerance"].as_number(1);
     m.weight = o["weight"].as_number(1);
+    if (!(std::abs(m.benchmark) < 1e12) || !(m.weight >= 0 && m.weight < 1e6) || !(m.tolerance < 1e12))
+      return make_error(where, at + ": benchmark, tolerance or weight out of range");
     const std::string dir = o["direction"].is_string() ? o["direction"].as_string() : "lower";
     if (dir != "lower" && dir != "higher")
       return make_error(where, "metrics[" + std::to_string(i) + "].direction: must be \"lower\" or \"higher\"");
@@ -124,10 +130,13 @@ Result<ScoringRules> rules_from_json(const json::Value& v, const std::string& wh
     ++i;
   }
   r.pass_score = v["pass_score"].as_number(r.pass_score);
+  if (!(r.pass_score >= 0 && r.pass_score <= 100)) return make_error(where, "pass_score: must be in [0, 100]");
   for (const auto& o : v["critical"].items())
     r.critical.push_back({o["event_type"].as_string(), o["description"].as_string()});
   r.fls_cutoff_s = v["fls_cutoff_s"].as_number(0);
   r.fls_normaliser = v["fls_normaliser"].as_number(0);
+  if (!(std::abs(r.fls_cutoff_s) < 1e9) || !(std::abs(r.fls_normaliser) < 1e9))
+    return make_error(where, "fls_cutoff_s / fls_normaliser out of range");
   for (const auto& o : v["fls_penalties"].items())
     r.fls_penalties.push_back({o["event_type"].as_string(), o["metric"].as_string(), o["seconds"].as_number(0)});
   return r;

@@ -417,8 +417,8 @@ Result<std::vector<ToolSample>> Store::samples(std::int64_t session) {
   while ((rc = st.step()) == SQLITE_ROW) {
     if (st.i64(3) != detail::kSampleFormat)
       return make_error(path_, "session " + std::to_string(session) + ": unknown sample block format " + std::to_string(st.i64(3)));
-    if (!detail::unpack_samples(st.blob(4), st.bytes(4), static_cast<std::size_t>(st.i64(2)), st.f64(1),
-                                static_cast<int>(st.i64(0)), out))
+    if (!detail::unpack_samples(st.blob(4), st.bytes(4), st.i64(2),
+                                st.f64(1), st.i64(0), out))
       return make_error(path_, "session " + std::to_string(session) + ": a sample block has the wrong size");
   }
   if (rc != SQLITE_DONE) return make_error(path_, describe(db_, "cannot read samples"));
@@ -447,7 +447,8 @@ Result<std::vector<StepResult>> Store::step_results(std::int64_t session) {
   std::vector<StepResult> out;
   int rc;
   while ((rc = st.step()) == SQLITE_ROW)
-    out.push_back({st.text(0), st.f64(1), st.f64(2), st.i64(3) != 0, static_cast<int>(st.i64(4))});
+    out.push_back({st.text(0), st.f64(1), st.f64(2), st.i64(3) != 0,
+                   static_cast<int>(std::clamp<std::int64_t>(st.i64(4), -1, 1 << 20))});
   if (rc != SQLITE_DONE) return make_error(path_, describe(db_, "cannot read step results"));
   return out;
 }
@@ -462,7 +463,7 @@ Result<std::vector<MetricValue>> Store::metrics(std::int64_t session) {
   while ((rc = st.step()) == SQLITE_ROW) {
     MetricValue m;
     m.name = st.text(0);
-    m.instrument = static_cast<int>(st.i64(1));
+    m.instrument = static_cast<int>(std::clamp<std::int64_t>(st.i64(1), -1, 1 << 16));  // no narrowing wrap
     m.value = st.is_null(2) ? std::nan("") : st.f64(2);
     m.unit = st.text(3);
     m.source = st.text(4);

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <string_view>
 #include <unordered_map>
@@ -317,6 +318,10 @@ Result<void> skip_section(Reader& r) {
 
 }  // namespace
 
+namespace {
+Result<VolumeMesh> read_gmsh(std::istream& in, const std::string& path, double scale);
+}  // namespace
+
 Result<VolumeMesh> load_gmsh(const std::string& path, double scale) {
   if (!(scale > 0.0) || !std::isfinite(scale)) {
     return make_error(path, "scale must be a finite positive factor, got " + std::to_string(scale));
@@ -325,6 +330,19 @@ Result<VolumeMesh> load_gmsh(const std::string& path, double scale) {
   if (auto c = check_input_file(path, kMaxMeshBytes, "mesh file"); !c.ok()) return c.error();
   std::ifstream in(path);
   if (!in) return make_error(path, "cannot open file (unreadable)");
+  return read_gmsh(in, path, scale);
+}
+
+Result<VolumeMesh> parse_gmsh(const std::string& text, const std::string& name, double scale) {
+  if (!(scale > 0.0) || !std::isfinite(scale)) {
+    return make_error(name, "scale must be a finite positive factor, got " + std::to_string(scale));
+  }
+  std::istringstream in(text);
+  return read_gmsh(in, name, scale);
+}
+
+namespace {
+Result<VolumeMesh> read_gmsh(std::istream& in, const std::string& path, double scale) {
   Reader r(path, in);
   RawMesh raw;
   if (auto e = read_format(r); !e) return e.error();
@@ -425,6 +443,7 @@ Result<VolumeMesh> load_gmsh(const std::string& path, double scale) {
   mesh.triangles = std::move(tris);
   return mesh;
 }
+}  // namespace
 
 Result<TissueModel> load_gmsh_model(const std::string& path, double scale,
                                     const TriangleMeshOptions& plate_options) {

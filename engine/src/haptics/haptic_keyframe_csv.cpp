@@ -8,9 +8,13 @@
 #include <vector>
 
 #include "trocar/haptics/scripted_device.h"
+#include "trocar/input_file.h"
 
 namespace trocar::haptics {
 namespace {
+
+constexpr double kDefaultOpenJawAngle = 0.5236;  // rad (30 degrees): jaws open without a jaw column
+constexpr std::size_t kMaxKeyframes = 1000000;
 
 enum Column { kT, kX, kY, kZ, kQw, kQx, kQy, kQz, kJaw, kJawClose, kStaple, kCautery, kColumns };
 const char* const kNames[kColumns] = {"t",  "x",  "y",   "z",         "qw",          "qx",
@@ -23,12 +27,13 @@ std::string trim(const std::string& s) {
   return s.substr(b, e - b + 1);
 }
 
-std::vector<std::string> split(const std::string& line) {
+// at most `max_cells` + 1 cells (a hostile line of commas stays small; the caller reports the count)
+std::vector<std::string> split(const std::string& line, std::size_t max_cells) {
   std::vector<std::string> out;
   std::string cell;
   std::istringstream ss(line);
-  while (std::getline(ss, cell, ',')) out.push_back(trim(cell));
-  if (!line.empty() && line.back() == ',') out.emplace_back();
+  while (out.size() <= max_cells && std::getline(ss, cell, ',')) out.push_back(trim(cell));
+  if (out.size() <= max_cells && !line.empty() && line.back() == ',') out.emplace_back();
   return out;
 }
 
@@ -60,15 +65,20 @@ Result<std::vector<Keyframe>> parse_keyframes_csv(const std::string& text, const
     ++line_no;
     const std::string t = trim(line);
     if (t.empty() || t[0] == '#') continue;
-    const std::vector<std::string> cells = split(t);
+    const std::vector<std::string> cells = split(t, have_header ? ncols : static_cast<std::size_t>(kColumns));
+    if (!have_header && cells.size() > static_cast<std::size_t>(kColumns))
+      return err("the header has more than " + std::to_string(kColumns) + " columns");
     if (!have_header) {
       for (std::size_t c = 0; c < cells.size(); ++c) {
         int col = -1;
         for (int k = 0; k < kColumns; ++k) {
           if (cells[c] == kNames[k]) col = k;
         }
-        if (col < 0) return err("unknown column '" + cells[c] + "' in the header");
-        if (index[col] >= 0) return err("column '" + cells[c] + "' appears twice");
+        // header cells are named only when they are known names: messages never echo file contents
+        if (col < 0)
+          return err("unknown column " + std::to_string(c + 1) +
+                     " in the header (columns: t, x, y, z, qw, qx, qy, qz, jaw, jaw_close, staple_fire, cautery)");
+        if (index[col] >= 0) return err(std::string("column '") + kNames[col] + "' appears twice");
         index[col] = static_cast<int>(c);
       }
       for (int k : {kT, kX, kY, kZ}) {
@@ -82,14 +92,14 @@ Result<std::vector<Keyframe>> parse_keyframes_csv(const std::string& text, const
     }
     if (cells.size() != ncols) {
       return err("expected " + std::to_string(ncols) + " values, found " +
-                 std::to_string(cells.size()));
+                 (cells.size() > ncols ? "more" : std::to_string(cells.size())));
     }
     double v[kColumns] = {0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0};
     for (int k = 0; k < kColumns; ++k) {
       if (index[k] < 0) continue;
       const std::string& cell = cells[static_cast<std::size_t>(index[k])];
       if (!parse_number(cell, &v[k])) {
-        return err(std::string("column '") + kNames[k] + "': '" + cell + "' is not a finite number");
+        return err(std::string("column '") + kNames[k] + "': the value is not a finite number");
       }
       if (k >= kJawClose && v[k] != 0.0 && v[k] != 1.0) {
         return err(std::string("column '") + kNames[k] + "': button state must be 0 or 1");
@@ -101,14 +111,17 @@ Result<std::vector<Keyframe>> parse_keyframes_csv(const std::string& text, const
     const Quat q{v[kQw], v[kQx], v[kQy], v[kQz]};
     if (!(norm(q) > 1e-9)) return err("orientation quaternion is zero");
     key.orientation = normalized(q);
-    key.jaw_angle = v[kJaw];
+    // without a jaw column the jaws follow jaw_close: open unless it is 1 (docs/haptics.md), so the
+    // documented "t,x,y,z,jaw_close" file grasps when jaw_close turns 1
+    key.jaw_angle = index[kJaw] >= 0 ? v[kJaw] : (v[kJawClose] != 0.0 ? 0.0 : kDefaultOpenJawAngle);
     key.buttons = (v[kJawClose] != 0.0 ? kButtonJawClose : 0u) |
                   (v[kStaple] != 0.0 ? kButtonStapleFire : 0u) |
                   (v[kCautery] != 0.0 ? kButtonCautery : 0u);
     if (!keys.empty() && !(key.t > keys.back().t)) {
-      return err("time " + cells[static_cast<std::size_t>(index[kT])] +
-                 " s is not after the previous keyframe's");
+      return err("time " + std::to_string(key.t) + " s is not after the previous keyframe's");
     }
+    if (keys.size() >= kMaxKeyframes)
+      return err("more than " + std::to_string(kMaxKeyframes) + " keyframes");
     keys.push_back(key);
   }
   if (!have_header) return make_error(source, "empty file (no header row)");
@@ -117,11 +130,10 @@ Result<std::vector<Keyframe>> parse_keyframes_csv(const std::string& text, const
 }
 
 Result<std::vector<Keyframe>> load_keyframes_csv(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) return make_error(path, "cannot open the keyframe file");
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  return parse_keyframes_csv(ss.str(), path);
+  // a regular file within the CSV size cap (a device or pipe would be read without end)
+  auto text = read_input_file(path, kMaxCsvBytes, "keyframe file");
+  if (!text.ok()) return text.error();
+  return parse_keyframes_csv(text.value(), path);
 }
 
 }  // namespace trocar::haptics

@@ -39,7 +39,12 @@ bool surface_import_available();
 /// Errors name the file and line ("file.msh:42: ..."): missing file, not a .msh file, a version
 /// other than 4.1 or a binary file, missing or malformed sections, wrong counts, NaN coordinates,
 /// duplicate or dangling node tags, zero-volume or inverted tets, degenerate triangles.
+/// The file must be a regular file of at most 256 MiB; messages never quote the file's contents.
 Result<VolumeMesh> load_gmsh(const std::string& path, double scale = 1.0);
+
+/// The same decoder on text in memory (`name` is what messages print as the file); the fuzz target
+/// tests/fuzz/fuzz_gmsh.cpp drives it.
+Result<VolumeMesh> parse_gmsh(const std::string& text, const std::string& name, double scale = 1.0);
 
 /// Loads a Gmsh file and builds the TissueModel: build_tet_mesh if it has tetrahedra, otherwise
 /// build_triangle_mesh on its triangles (a plate). The model is named after the file.

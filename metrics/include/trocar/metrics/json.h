@@ -35,6 +35,12 @@ class Value {
 
   bool as_bool(bool fallback = false) const { return kind_ == Kind::Bool ? b_ : fallback; }
   double as_number(double fallback = 0.0) const { return kind_ == Kind::Number ? d_ : fallback; }
+  /// An integral number in [lo, hi], else `fallback` (no narrowing of out-of-range doubles).
+  int as_int(int fallback, int lo, int hi) const {
+    if (kind_ != Kind::Number || !(d_ >= lo && d_ <= hi) || d_ != static_cast<double>(static_cast<long long>(d_)))
+      return fallback;
+    return static_cast<int>(d_);
+  }
   const std::string& as_string() const { return s_; }
   const std::vector<Value>& items() const { return items_; }
   /// Object members in insertion order (keys stay in the order they were set: stable output).
