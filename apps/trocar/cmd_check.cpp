@@ -5,6 +5,7 @@
 
 #include "args.h"
 #include "command.h"
+#include "trocar/text_escape.h"
 
 #include "trocar/lua/scenario.h"
 
@@ -24,7 +25,7 @@ int run_check(const std::vector<std::string>& argv) {
   opt.data_root = args.get_or("--data", "");
   const trocar::lua::LoadResult r = trocar::lua::load_scenario(path, opt);
   if (!r.ok()) {
-    for (const auto& p : r.problems) std::fprintf(stderr, "%s\n", p.text().c_str());
+    for (const auto& p : r.problems) std::fprintf(stderr, "%s\n", escape_control(p.text()).c_str());
     std::fprintf(stderr, "%s: %zu problem%s\n", path.c_str(), r.problems.size(),
                  r.problems.size() == 1 ? "" : "s");
     return kExitFailure;
@@ -32,14 +33,14 @@ int run_check(const std::vector<std::string>& argv) {
   if (!args.has("--quiet")) {
     for (trocar::lua::Problem w : r.warnings) {
       w.message = "warning: " + w.message;
-      std::printf("%s\n", w.text().c_str());
+      std::printf("%s\n", escape_control(w.text()).c_str());
     }
     const auto& s = *r.scenario;
     std::size_t nodes = 0;
     for (const auto& t : s.world.tissues) nodes += t.model.node_rest_pos.size();
     std::printf("%s: ok: scenario '%s', %zu tissue%s (%zu nodes), %zu instrument%s, %zu region%s, "
                 "%zu step%s, %zu effect%s, %zu trajector%s%s\n",
-                path.c_str(), s.info.name.c_str(), s.world.tissues.size(),
+                path.c_str(), escape_control(s.info.name).c_str(), s.world.tissues.size(),
                 s.world.tissues.size() == 1 ? "" : "s", nodes, s.world.instruments.size(),
                 s.world.instruments.size() == 1 ? "" : "s", s.world.regions.size(),
                 s.world.regions.size() == 1 ? "" : "s", s.procedure.steps.size(),

@@ -7,6 +7,7 @@
 
 #include "args.h"
 #include "command.h"
+#include "trocar/text_escape.h"
 
 #include "trocar/metrics/report.h"
 #include "trocar/metrics/store.h"
@@ -48,6 +49,22 @@ int run_report(const std::vector<std::string>& argv) {
 
   const std::string path = args.get_or("--db", Store::default_path());
   std::error_code ec;
+  // the report never overwrites its input: not the database, nor its journal / WAL files
+  if (auto out = args.get("--out")) {
+    namespace fs = std::filesystem;
+    if (out->empty()) return usage_error("report", "--out needs a file name");
+    const auto same = [&](const std::string& a, const std::string& b) {
+      std::error_code e;
+      if (fs::exists(a, e) && fs::exists(b, e)) return fs::equivalent(a, b, e);
+      return fs::weakly_canonical(a, e) == fs::weakly_canonical(b, e);
+    };
+    for (const char* suffix : {"", "-journal", "-wal", "-shm"})
+      if (same(*out, path + suffix)) {
+        std::fprintf(stderr, "trocar report: --out %s is the session database%s (%s); refusing to overwrite it\n",
+                     out->c_str(), *suffix ? " journal" : "", (path + suffix).c_str());
+        return kExitUsage;
+      }
+  }
   if (!std::filesystem::exists(path, ec)) {
     std::fprintf(stderr, "trocar report: %s: no session database here (run a session first, or pass --db)\n", path.c_str());
     return kExitFailure;
@@ -69,7 +86,7 @@ int run_report(const std::vector<std::string>& argv) {
   }
   if (auto out = args.get("--out")) {
     std::ofstream f(*out, std::ios::binary | std::ios::trunc);
-    f << *text;
+    f << escape_control(*text, /*keep_newlines=*/true);
     f.close();
     if (!f) {
       std::fprintf(stderr, "trocar report: cannot write %s\n", out->c_str());
@@ -77,7 +94,9 @@ int run_report(const std::vector<std::string>& argv) {
     }
     std::fprintf(stderr, "trocar report: wrote %s (%zu bytes)\n", out->c_str(), text->size());
   } else {
-    std::fwrite(text->data(), 1, text->size(), stdout);
+    // stored text (abort reasons, event payloads) may hold terminal escapes: never printed raw
+    const std::string safe = escape_control(*text, /*keep_newlines=*/true);
+    std::fwrite(safe.data(), 1, safe.size(), stdout);
   }
   return kExitOk;
 }

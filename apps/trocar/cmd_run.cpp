@@ -8,6 +8,8 @@
 #include "command.h"
 
 #include "trocar/session/session.h"
+#include "trocar/session/stop.h"
+#include "trocar/text_escape.h"
 #include "run_view.h"
 
 namespace trocar::app {
@@ -22,9 +24,9 @@ namespace {
 void print_report(const trocar::session::SessionResult& r) {
   std::printf("\nsteps:\n");
   for (const auto& s : r.steps)
-    std::printf("  %-22s %s  %7.2f s%s%s\n", s.name.c_str(),
+    std::printf("  %-22s %s  %7.2f s%s%s\n", escape_control(s.name).c_str(),
                 s.completed ? "done   " : (s.skipped ? "skipped" : "FAILED "), s.t_end - s.t_start,
-                s.failure.empty() ? "" : "  ", s.failure.c_str());
+                s.failure.empty() ? "" : "  ", escape_control(s.failure).c_str());
   if (r.scored) {
     std::printf("\n%-28s %12s %12s %7s %6s\n", "metric", "value", "benchmark", "score", "weight");
     for (const auto& l : r.score_lines) {
@@ -35,7 +37,7 @@ void print_report(const trocar::session::SessionResult& r) {
       else
         std::snprintf(value, sizeof value, "(missing)");
       std::snprintf(bench, sizeof bench, "%.3g%s", l.benchmark, u.c_str());
-      std::printf("%-28s %12s %12s %7.1f %6.2g\n", l.label.c_str(), value, bench, l.score, l.weight);
+      std::printf("%-28s %12s %12s %7.1f %6.2g\n", escape_control(l.label).c_str(), value, bench, l.score, l.weight);
     }
     std::printf("\nscore %.1f / 100: %s\n", r.score, r.passed ? "PASSED" : "FAILED");
   } else {
@@ -43,7 +45,7 @@ void print_report(const trocar::session::SessionResult& r) {
   }
   if (!r.reasons.empty()) {
     std::printf("reasons:\n");
-    for (const auto& reason : r.reasons) std::printf("  - %s\n", reason.c_str());
+    for (const auto& reason : r.reasons) std::printf("  - %s\n", escape_control(reason).c_str());
   }
   std::printf("\nsimulated %.2f s in %.2f s wall time (%.1fx real time), %llu physics steps, "
               "step time median %.3f ms, p99 %.3f ms; Lua (procedure) per step median %.1f us, p99 %.1f us\n",
@@ -74,7 +76,7 @@ int run_run(const std::vector<std::string>& argv) {
   opt.data_root = args.get_or("--data", "");
   trocar::lua::LoadResult loaded = trocar::lua::load_scenario(path, opt);
   if (!loaded.ok()) {
-    for (const auto& p : loaded.problems) std::fprintf(stderr, "%s\n", p.text().c_str());
+    for (const auto& p : loaded.problems) std::fprintf(stderr, "%s\n", escape_control(p.text()).c_str());
     std::fprintf(stderr, "%s: %zu problem%s; nothing was run\n", path.c_str(), loaded.problems.size(),
                  loaded.problems.size() == 1 ? "" : "s");
     return kExitFailure;
@@ -92,17 +94,21 @@ int run_run(const std::vector<std::string>& argv) {
   }
 
   trocar::session::SessionOptions so;
+  if (auto d = args.get("--device"); d && d->empty())  // "" is not "no --device"
+    return usage_error("run", "--device needs a device spec (scripted:NAME, scripted:FILE.csv, null, plugin:LIB.so)");
   so.device = args.get_or("--device", "");
   so.trainee = args.get_or("--trainee", "anonymous");
   so.db_path = args.get_or("--db", "");
   so.realtime = args.has("--realtime");
   so.print = [](const std::string& line) {
-    std::printf("%s\n", line.c_str());
+    std::printf("%s\n", escape_control(line).c_str());  // scenario text may hold terminal escapes
     std::fflush(stdout);
   };
+  // SIGINT / SIGTERM end the session cleanly: stored as aborted with the reason
+  trocar::session::install_stop_signals();
   auto r = view ? run_with_view()(*loaded.scenario, so, 3.0) : trocar::session::run_session(*loaded.scenario, so);
   if (!r.ok()) {
-    std::fprintf(stderr, "trocar run: %s\n", r.error().message().c_str());
+    std::fprintf(stderr, "trocar run: %s\n", escape_control(r.error().message()).c_str());
     return kExitFailure;
   }
   print_report(r.value());

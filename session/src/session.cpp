@@ -15,7 +15,9 @@
 #include "trocar/haptics/scripted_device.h"
 #include "trocar/lua/effects.h"
 #include "trocar/session/path_perturbation.h"
+#include "session_guard.h"
 #include "session_haptics.h"
+#include "trocar/session/stop.h"
 #include "trocar/metrics/evaluate.h"
 #include "trocar/metrics/recorder.h"
 #include "trocar/metrics/scoring.h"
@@ -258,8 +260,10 @@ Result<SessionResult> run_session(Scenario& scenario, const SessionOptions& opti
   if (options.end_after >= 0) trajectory_end = options.end_after;
   double peak_force = 0.0;
   std::string end_reason;
+  GuardWatch guard_watch;  // a persistently firing step guard aborts the session as a simulation fault
   haptics::DeviceInput in;
   in.position = world.instrument_input(tool).handle_offset;  // handle space: until the first reading
+  haptics::DeviceInput last_good_in = in;  // what the world gets while a reading is non-finite
   Vec3 last_tip = world.instrument_tip(tool);
   std::vector<RunEvent> step_events;  // this step's records, reused (keeps its capacity)
 
@@ -271,6 +275,10 @@ Result<SessionResult> run_session(Scenario& scenario, const SessionOptions& opti
     }
     if (trajectory_end >= 0 && t >= trajectory_end) {
       end_reason = "the scripted trainee's trajectory ended";
+      break;
+    }
+    if (const int stop = stop_request()) {  // SIGINT / SIGTERM: a clean end, stored as aborted
+      abort_reason = stop_reason(stop);
       break;
     }
     if (options.realtime)
@@ -291,7 +299,12 @@ Result<SessionResult> run_session(Scenario& scenario, const SessionOptions& opti
       abort_reason = "device " + dev.name + " failed";
       break;
     }
-    const InstrumentInput input = bridge.instrument_input(in);
+    // a non-finite reading never reaches the world: the instrument holds the last good one (the
+    // haptic safety stages count the bad reading and end the session if they persist)
+    const bool reading_finite = is_finite(in.position) && std::isfinite(in.jaw_angle);
+    if (reading_finite) last_good_in = in;
+    const haptics::DeviceInput& use = reading_finite ? in : last_good_in;
+    const InstrumentInput input = bridge.instrument_input(use);
     const bool jaw_closed = input.jaw_closed;
     world.set_instrument_input(tool, input);
 
@@ -301,6 +314,10 @@ Result<SessionResult> run_session(Scenario& scenario, const SessionOptions& opti
     for (auto& e : effects) e->step(world, dt);
     if (rep.flags & kStepNonFinite) {
       abort_reason = "the simulation became unstable (non-finite state) at t = " + fmtd("%.3f s", world.time());
+      break;
+    }
+    if (std::string fault = guard_watch.after_step(world, rep); !fault.empty()) {
+      abort_reason = fault + " (t = " + fmtd("%.3f s", world.time()) + ")";
       break;
     }
 
@@ -321,7 +338,10 @@ Result<SessionResult> run_session(Scenario& scenario, const SessionOptions& opti
     } else {
       const haptics::TickResult tick = hap.tick_sync(world.time(), st, in, bridge, world, rep.flags);
       if (tick.end_session) {
-        abort_reason = "device " + dev.name + " stopped answering";
+        // say what is wrong: a device that answers with inf/NaN has not stopped answering
+        abort_reason = reading_finite ? "device " + dev.name + " stopped answering"
+                              : "device " + dev.name + " sent a non-finite reading (inf or NaN position or "
+                                "jaw angle)";
         break;
       }
       device.write(tick.output);
@@ -336,12 +356,12 @@ Result<SessionResult> run_session(Scenario& scenario, const SessionOptions& opti
         smp.vel[k] = static_cast<float>(v[k]);
         smp.force[k] = static_cast<float>(f[k]);
       }
-      smp.quat[0] = static_cast<float>(in.orientation.w);  // the device's, so a replay has the roll
-      smp.quat[1] = static_cast<float>(in.orientation.x);
-      smp.quat[2] = static_cast<float>(in.orientation.y);
-      smp.quat[3] = static_cast<float>(in.orientation.z);
+      smp.quat[0] = static_cast<float>(use.orientation.w);  // the device's, so a replay has the roll
+      smp.quat[1] = static_cast<float>(use.orientation.x);
+      smp.quat[2] = static_cast<float>(use.orientation.y);
+      smp.quat[3] = static_cast<float>(use.orientation.z);
       smp.jaw = static_cast<float>(jaw_closed ? 0.0 : kJawOpenAngle);
-      smp.buttons = static_cast<std::uint16_t>(in.buttons);
+      smp.buttons = static_cast<std::uint16_t>(use.buttons);
       smp.instrument = static_cast<std::uint8_t>(tool_index);
       // headless runs outpace the writer thread: wait for room instead of dropping samples
       for (int tries = 0; tries < 2000; ++tries) {

@@ -9,6 +9,7 @@
 
 #include "trocar/device_plugin.h"
 #include "trocar/haptics/device_factory.h"
+#include "trocar/input_file.h"
 #include "trocar/haptics/scripted_device.h"
 
 namespace trocar::haptics {
@@ -82,9 +83,12 @@ class PluginDevice final : public Device {
 
 Result<std::unique_ptr<Device>> load_plugin_device(const std::string& path, const std::string& args) {
   const std::string where = "device plugin " + path;
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    return make_error(where, "file not found (give the path of the plugin's .so)");
+  // what is wrong with the path, said precisely: missing, a folder, a device or pipe, too large
+  if (auto c = check_input_file(path, std::size_t{512} << 20, "plugin file"); !c.ok()) {
+    const std::string& what = c.error().what;
+    if (what.find("not found") != std::string::npos)
+      return make_error(where, "file not found (give the path of the plugin's .so)");
+    return make_error(where, what);
   }
   // RTLD_LOCAL: two plugins may export the same entry symbol without clashing.
   void* lib = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
