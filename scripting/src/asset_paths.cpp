@@ -48,7 +48,7 @@ Result<std::string> resolve_asset_path(const std::string& rel, const std::string
                            "scenario's folder or the data folder (see --data DIR)");
   const fs::path full = (base.empty() ? fs::path(".") : fs::path(base)) / r;
   std::error_code ec;
-  if (!fs::exists(full, ec)) return make_error(full.generic_string(), w + " not found");
+  if (!fs::exists(full, ec)) return make_error("", w + " '" + rel + "' not found");
   const fs::path real = fs::canonical(full, ec);
   if (ec) return make_error(full.generic_string(), "cannot resolve the " + w + " path");
   const fs::path roots[] = {canonical_or_empty(scenario_dir.empty() ? "." : scenario_dir),

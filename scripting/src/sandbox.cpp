@@ -383,13 +383,14 @@ int sb_string_rep(lua_State* L) {
   luaL_checklstring(L, 1, &l);
   const lua_Integer n = luaL_checkinteger(L, 2);
   luaL_optlstring(L, 3, "", &lsep);
+  // the allocator bounds the result; its C work is charged once it is built
+  lua_pushvalue(L, lua_upvalueindex(1));
+  lua_insert(L, 1);
+  lua_call(L, lua_gettop(L) - 1, 1);
   if (n > 0) {
     const double total = (static_cast<double>(l) + static_cast<double>(lsep)) * static_cast<double>(n);
     charge_instructions(L, total > 1e15 ? static_cast<std::int64_t>(1e15) : static_cast<std::int64_t>(total / 16));
   }
-  lua_pushvalue(L, lua_upvalueindex(1));
-  lua_insert(L, 1);
-  lua_call(L, lua_gettop(L) - 1, 1);
   return 1;
 }
 
