@@ -1,6 +1,7 @@
 #include "args.h"
 
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
@@ -74,8 +75,8 @@ bool Args::get_double(const std::string& option, double fallback, double* out) {
   char* end = nullptr;
   errno = 0;
   double d = std::strtod(v->c_str(), &end);
-  if (v->empty() || *end != '\0' || errno != 0) {
-    error_ = "option " + option + " expects a number, got '" + *v + "'";
+  if (v->empty() || *end != '\0' || errno != 0 || !std::isfinite(d)) {
+    error_ = "option " + option + " expects a finite number, got '" + *v + "'";
     return false;
   }
   *out = d;

@@ -2,6 +2,7 @@
 // the stored samples, comparing them with the stored values. (Driving the haptics `replay` device
 // through the physics from these samples is wired here once that device exists.)
 #include <cmath>
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -40,8 +41,10 @@ int run_replay(const std::vector<std::string>& argv) {
   }
   if (args.positional().size() != 1) return usage_error("replay", "expects one SESSION id");
   char* end = nullptr;
+  errno = 0;
   const long id = std::strtol(args.positional()[0].c_str(), &end, 10);
-  if (*end != '\0' || id <= 0) return usage_error("replay", "SESSION must be a positive session id");
+  if (*end != '\0' || id <= 0 || errno == ERANGE)  // no silent clamp of an out-of-range id
+    return usage_error("replay", "SESSION must be a positive session id");
   double tol = 1e-6;
   if (!args.get_double("--tolerance", 1e-6, &tol) || !(tol >= 0)) return usage_error("replay", "--tolerance expects a number >= 0");
   if (const std::string scenario = args.get_or("--scenario", ""); !scenario.empty())  // through the physics

@@ -223,7 +223,7 @@ Problem problem_from_lua_message(const std::string& message, const std::string& 
     const std::size_t colon = message.rfind(':', sep - 1);
     if (colon != std::string::npos && colon + 1 < sep) {
       const std::string digits = message.substr(colon + 1, sep - colon - 1);
-      if (!digits.empty() && digits.find_first_not_of("0123456789") == std::string::npos)
+      if (!digits.empty() && digits.size() <= 9 && digits.find_first_not_of("0123456789") == std::string::npos)
         return Problem{message.substr(0, colon), std::atoi(digits.c_str()), message.substr(sep + 2)};
     }
   }

@@ -1,6 +1,7 @@
 // CSV keyframe files for the scripted device (format in trocar/haptics/scripted_device.h).
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -118,7 +119,9 @@ Result<std::vector<Keyframe>> parse_keyframes_csv(const std::string& text, const
                   (v[kStaple] != 0.0 ? kButtonStapleFire : 0u) |
                   (v[kCautery] != 0.0 ? kButtonCautery : 0u);
     if (!keys.empty() && !(key.t > keys.back().t)) {
-      return err("time " + std::to_string(key.t) + " s is not after the previous keyframe's");
+      char num[32];
+      std::snprintf(num, sizeof num, "%g", key.t);
+      return err(std::string("time ") + num + " s is not after the previous keyframe's");
     }
     if (keys.size() >= kMaxKeyframes)
       return err("more than " + std::to_string(kMaxKeyframes) + " keyframes");
