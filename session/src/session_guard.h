@@ -18,7 +18,7 @@ class GuardWatch {
 
   /// Call after every world.step(); returns "" or the abort reason ("simulation fault: ...").
   std::string after_step(const World& world, const WorldStepReport& rep) {
-    const auto guard = world.events().guard;
+    const auto guard = world.events().tissue_guard;
     const bool fired = !guard.empty() || (rep.flags & (kStepGuardRejected | kStepFrozen)) != 0;
     consecutive_ = fired ? consecutive_ + 1 : 0;
     if (!guard.empty()) {
