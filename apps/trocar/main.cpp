@@ -1,6 +1,7 @@
 // trocar: the command-line front end. Subcommands register themselves (command.h).
 #include <algorithm>
 #include <cstdio>
+#include <new>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -64,7 +65,15 @@ int main(int argc, char** argv) {
         std::printf("%s\n", c.usage);
         return kExitOk;
       }
-      return c.run(args);
+      // running out of memory anywhere (a scene too large for this machine) is an error, exit 1,
+      // never an abort (docs/security.md)
+      try {
+        return c.run(args);
+      } catch (const std::bad_alloc&) {
+        std::fprintf(stderr, "trocar %s: out of memory (a scene or file too large for this machine?)\n",
+                     name.c_str());
+        return kExitFailure;
+      }
     }
   }
   std::fprintf(stderr, "trocar: unknown command '%s'\n(see 'trocar --help' for the list)\n",

@@ -33,7 +33,7 @@ struct SandboxLimits {
   std::size_t memory_bytes = 64u << 20;          // bytes the whole state may hold
   std::int64_t instruction_budget = 20'000'000;  // VM instructions per entry into Lua
   double callback_seconds = 5.0;                 // s of wall clock per entry into Lua (0 = none)
-  double session_seconds = 300.0;                // s of wall clock over all entries (0 = none)
+  double session_seconds = 900.0;                // s of wall clock over all entries (0 = none)
 };
 
 class Sandbox {
