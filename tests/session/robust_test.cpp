@@ -164,3 +164,30 @@ TEST_CASE("robust 7: --device \"\" is refused, not taken as no device", "[robust
   CHECK(WIFEXITED(rc));
   CHECK(WEXITSTATUS(rc) == 2);
 }
+
+TEST_CASE("robust 2: sim.emit sizes are bounded and charged at run time", "[robust][session]") {
+  std::ifstream in(TROCAR_SOURCE_DIR "/scenarios/tutorial/lift_sheet.lua");
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  auto run_with = [&](const std::string& on_start) {
+    std::string code = text;
+    const auto at = code.find("step \"reach\" {");
+    REQUIRE(at != std::string::npos);
+    code.insert(at + 14, "\n  on_start = function() " + on_start + " end,");
+    LoadResult r = load_scenario_string(code, "emit.lua", test::options());
+    INFO(test::all_problems(r));
+    REQUIRE(r.ok());
+    auto res = run_session(*r.scenario, quiet("none"));
+    REQUIRE(res.ok());
+    std::string all = res->outcome + "\n";
+    for (const auto& why : res->reasons) all += why + "\n";
+    for (const auto& st : res->steps) all += st.failure + "\n";
+    return all;
+  };
+  const std::string keys = run_with("local t = {} for i = 1, 100 do t['k' .. i] = i end sim.emit('big', t)");
+  INFO(keys);
+  CHECK(contains(keys, "at most 64 keys"));
+  const std::string bytes = run_with("sim.emit('big', { text = string.rep('x', 100000) })");
+  CHECK(contains(bytes, "larger than the limit"));
+  const std::string flood = run_with("for i = 1, 200000 do sim.emit('x') end");
+  CHECK((contains(flood, "more than 100000 events") || contains(flood, "instruction budget")));
+}
