@@ -43,14 +43,20 @@ inline void pack_samples(const ToolSample* s, std::size_t n, std::vector<unsigne
   }
 }
 
-/// Appends the block's samples to `out`; false if the format is unknown or the blob length does
-/// not match `count`.
-inline bool unpack_samples(int format, const void* data, std::size_t bytes, std::size_t count, double t0,
-                           int instrument, std::vector<ToolSample>& out) {
+/// Appends the block's samples to `out`; false if the format is unknown, the blob length does not
+/// match `count` or a column is out of range (a damaged or altered row). Checked by division, so an
+/// altered `count` cannot wrap the size check around; `count` and `instrument` come straight from
+/// the database columns (64-bit) and are range-checked before any narrowing.
+inline bool unpack_samples(int format, const void* data, std::size_t bytes, std::int64_t count, double t0,
+                           std::int64_t instrument, std::vector<ToolSample>& out) {
+  if (format != 1 && format != 2) return false;
+  if (count < 0 || instrument < 0 || instrument > 255) return false;
   const std::size_t stride = format == 1 ? kPackedSampleBytesV1 : kPackedSampleBytes;
-  if ((format != 1 && format != 2) || bytes != count * stride) return false;
+  if (bytes % stride != 0 || bytes / stride != static_cast<std::uint64_t>(count)) return false;
+  if (count > 0 && data == nullptr) return false;
+  const auto n = static_cast<std::size_t>(count);
   const auto* p = static_cast<const unsigned char*>(data);
-  for (std::size_t i = 0; i < count; ++i) {
+  for (std::size_t i = 0; i < n; ++i) {
     float f[18] = {};
     const std::size_t nf = format == 1 ? 15 : 18;
     std::memcpy(f, p, nf * sizeof(float));
