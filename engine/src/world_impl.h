@@ -196,6 +196,18 @@ struct World::Impl {
   std::vector<TearEvent> ev_tear;
   std::vector<ForceOverThresholdEvent> ev_force;
   std::vector<TissueGuardEvent> ev_tissue_guard;
+  /// Empties this step's event arrays (capacity kept): at the start of step(), and on restore_state()
+  /// (events belong to the step that produced them).
+  void clear_step_events() {
+    ev_contact_begin.clear();
+    ev_contact_end.clear();
+    ev_grasp.clear();
+    ev_release.clear();
+    ev_grasp_missed.clear();
+    ev_tear.clear();
+    ev_force.clear();
+    ev_tissue_guard.clear();
+  }
   EventCounts counts;
 
   // warning counters (World::warnings()); atomic because const queries count misuse too

@@ -206,14 +206,7 @@ Result<void> World::restore_state(const WorldState& state) {
   // produced them, not to the restored one)
   w.contacts.clear();
   w.grasp_springs.clear();
-  w.ev_contact_begin.clear();
-  w.ev_contact_end.clear();
-  w.ev_grasp.clear();
-  w.ev_release.clear();
-  w.ev_grasp_missed.clear();
-  w.ev_tear.clear();
-  w.ev_force.clear();
-  w.ev_tissue_guard.clear();
+  w.clear_step_events();
   return {};
 }
 

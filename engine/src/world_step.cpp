@@ -156,14 +156,7 @@ void World::Impl::snap_kinematic_targets() {
 WorldStepReport World::step(double dt) {
   Impl& w = *impl_;
   WorldStepReport report;
-  w.ev_contact_begin.clear();
-  w.ev_contact_end.clear();
-  w.ev_grasp.clear();
-  w.ev_release.clear();
-  w.ev_grasp_missed.clear();
-  w.ev_tear.clear();
-  w.ev_force.clear();
-  w.ev_tissue_guard.clear();
+  w.clear_step_events();
   if (!(dt > 0.0) || !std::isfinite(dt)) {
     report.flags |= kStepBadInput;
     return report;
