@@ -15,7 +15,8 @@ if(TARGET trocar_metrics)
 endif()
 if(TARGET trocar_session)
   list(APPEND _sources cmd_run.cpp cmd_replay.cpp replay_physics.cpp bench_drill_jitter.cpp cmd_proficiency.cpp
-                       cmd_report_validity.cpp assess_cohorts.cpp)
+                       cmd_report_validity.cpp assess_cohorts.cpp
+                       bench_scene.cpp)
   list(APPEND _libs trocar_session)
 endif()
 if(TARGET trocar_session_viewer)
@@ -29,5 +30,10 @@ target_link_libraries(trocar PRIVATE ${_libs})
 # Benchmark and validation cases register themselves at static-initialisation time, so the whole
 # archive is linked (otherwise the linker drops their unreferenced object files).
 target_link_libraries(trocar PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,trocar_bench>")
+if(TARGET trocar_session_viewer)
+  target_compile_definitions(trocar PRIVATE TROCAR_SCENE_PLOTS=1)  # bench scene --plot
+else()
+  target_compile_definitions(trocar PRIVATE TROCAR_SCENE_PLOTS=0)
+endif()
 trocar_warnings(trocar)
 install(TARGETS trocar RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -121,12 +121,96 @@ void update_sample_positions(detail::TissueRuntime& t) {
 
 }  // namespace
 
+}  // namespace trocar
+
+namespace trocar::detail {
+
+// Lumped rest surface area of every node (m^2): a third of each surface triangle it is a corner
+// of; for a model without triangles (every node is a surface node) the square of the mean
+// structural spring length. Allocates once, on the first sub-step of a tissue.
+void prepare_contact_scratch(TissueRuntime& t) {
+  const std::size_t n = static_cast<std::size_t>(t.model.node_count());
+  if (t.node_area.size() == n) return;
+  t.node_area.assign(n, 0.0);
+  t.contact_f.assign(n, Vec3{});
+  t.contact_cv.assign(n, Vec3{});
+  t.contact_c.assign(n, 0.0);
+  t.contact_depth.assign(n, 0.0);
+  if (t.contact_k.size() != n) t.contact_k.assign(n, 0.0);
+  t.contact_touched.clear();
+  t.contact_touched.reserve(n);
+  if (!t.model.surface_triangles.empty()) {
+    for (const Triangle& tri : t.model.surface_triangles) {
+      const Vec3& a = t.model.node_rest_pos[static_cast<std::size_t>(tri.v[0])];
+      const Vec3& b = t.model.node_rest_pos[static_cast<std::size_t>(tri.v[1])];
+      const Vec3& c = t.model.node_rest_pos[static_cast<std::size_t>(tri.v[2])];
+      const double area = 0.5 * norm(cross(b - a, c - a));
+      for (int k = 0; k < 3; ++k) t.node_area[static_cast<std::size_t>(tri.v[k])] += area / 3.0;
+    }
+  } else {
+    const double edge = t.node_radius / 0.4;  // the mean structural edge (see create_world)
+    for (std::size_t i = 0; i < n; ++i) t.node_area[i] = edge * edge;
+  }
+}
+
+}  // namespace trocar::detail
+
+namespace trocar {
+
+namespace {
+
+// The tool's penetration at one surface point x with surface normal nrm (unit; outward for a
+// closed surface). Returns the depth (m, 0 if none) and sets the push direction and the tool's
+// velocity there. The push is along the normal, not radially from the tool: inwards for a volume,
+// away from the side the tool was on at the previous sub-step for a sheet, so a thin tip tents a
+// sheet instead of slipping through it, and a tool that has pushed a point past its own axis keeps
+// pushing it forwards, never back through.
+double point_depth(const Capsule* caps, int ncap, const Vec3& x, const Vec3& nrm, bool closed,
+                   double pad, double h, Vec3* push_out, Vec3* vel_out) {
+  double best = 0.0;
+  for (int c = 0; c < ncap; ++c) {
+    double s = 0.0;
+    const Vec3 q = detail::closest_on_segment(caps[c].p0, caps[c].p1, x, &s);
+    const double reach = caps[c].radius + pad;
+    const Vec3 r = x - q;
+    if (norm2(r) > 4.0 * reach * reach) continue;  // far: cheap reject
+    Vec3 push = -1.0 * nrm;
+    if (!closed) {
+      const Vec3 q_prev = q - h * ((1.0 - s) * caps[c].v0 + s * caps[c].v1);
+      push = dot(x - q_prev, nrm) >= 0.0 ? nrm : -1.0 * nrm;
+    }
+    const double along = dot(r, push);
+    const double lateral2 = norm2(r - along * push);
+    if (lateral2 >= reach * reach || along < -reach) continue;
+    // clearance along the push direction from the capsule's cross-section at this lateral offset
+    const double depth = std::sqrt(reach * reach - lateral2) - along;
+    if (depth > best) {
+      best = depth;
+      *push_out = push;
+      *vel_out = (1.0 - s) * caps[c].v0 + s * caps[c].v1;
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
 void World::Impl::detect_contacts(double h) {
   contacts.clear();
   for (detail::TissueRuntime& t : tissues) {
     if (!t.collide || t.sample_pos.empty()) continue;
+    detail::prepare_contact_scratch(t);
     update_sample_positions(t);
     t.tree->refit(t.sample_pos);
+    // how far a triangle reaches from its centroid (the broad phase holds the centroids)
+    double reach2 = 0.0;
+    const std::size_t ns = t.surface_nodes.size();
+    for (std::size_t k = 0; k < t.model.surface_triangles.size(); ++k) {
+      const Triangle& tri = t.model.surface_triangles[k];
+      for (int j = 0; j < 3; ++j)
+        reach2 = std::max(reach2, norm2(t.state.pos[static_cast<std::size_t>(tri.v[j])] - t.sample_pos[ns + k]));
+    }
+    t.centroid_reach = std::sqrt(reach2);
   }
   for (std::size_t ii = 0; ii < instruments.size(); ++ii) {
     detail::InstrumentRuntime& inst = instruments[ii];
@@ -136,7 +220,9 @@ void World::Impl::detect_contacts(double h) {
     Vec3 lo{std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
             std::numeric_limits<double>::max()};
     Vec3 hi = -lo;
+    double min_radius = std::numeric_limits<double>::max();
     for (int c = 0; c < ncap; ++c) {
+      min_radius = std::min(min_radius, caps[c].radius);
       for (const Vec3& p : {caps[c].p0, caps[c].p1}) {
         for (int k = 0; k < 3; ++k) {
           lo[k] = std::min(lo[k], p[k] - caps[c].radius);
@@ -144,84 +230,122 @@ void World::Impl::detect_contacts(double h) {
         }
       }
     }
+    // quadrature spacing on a triangle: below the thinnest capsule's radius, so a capsule lying in
+    // the surface always covers a quadrature point whatever the mesh spacing
+    const double quad_spacing = 0.6 * min_radius;
     for (std::size_t ti = 0; ti < tissues.size(); ++ti) {
       detail::TissueRuntime& t = tissues[ti];
       if (!t.collide || t.sample_pos.empty()) continue;
-      const double pad = t.node_radius + t.contact_margin;
       const std::int32_t ns = static_cast<std::int32_t>(t.surface_nodes.size());
+      const bool has_triangles = !t.model.surface_triangles.empty();
+      // Penalty pressure per depth (N/m^3): contact_stiffness is N/m per mm^2 of surface, so the
+      // force is the integral of kappa * depth over the pressed surface, whatever the mesh.
+      const double kappa = t.contact_stiffness / detail::kContactReferenceArea;
+      const double c_area = t.contact_damping / detail::kContactReferenceArea;
+      // the tool surface: capsule radius + the tissue's contact margin. A model without triangles
+      // has only its nodes as samples and keeps the sample radius so a tool cannot slip between them
+      const double pad = t.contact_margin + (has_triangles ? 0.0 : t.node_radius);
+      const double query_pad = t.contact_margin + (has_triangles ? t.centroid_reach : t.node_radius);
       candidates.clear();
-      t.tree->query(lo - Vec3{pad, pad, pad}, hi + Vec3{pad, pad, pad}, candidates);
+      t.tree->query(lo - Vec3{query_pad, query_pad, query_pad}, hi + Vec3{query_pad, query_pad, query_pad},
+                    candidates);
       // sorted so contact order (and float sums) do not depend on the tree's insertion history
       std::sort(candidates.begin(), candidates.end());
+      auto deposit = [&](std::int32_t node, double weight, double kq, double cq, double depth,
+                         const Vec3& push, const Vec3& vel) {
+        const auto u = static_cast<std::size_t>(node);
+        if (t.held[u] != 0) return;  // held by jaws: no contact
+        if (t.contact_k[u] == 0.0 && t.contact_c[u] == 0.0) t.contact_touched.push_back(node);
+        t.contact_k[u] += weight * kq;
+        t.contact_f[u] += (weight * kq * depth) * push;
+        t.contact_c[u] += weight * cq;
+        t.contact_cv[u] += (weight * cq) * vel;
+        t.contact_depth[u] = std::max(t.contact_depth[u], depth);
+      };
       for (const std::int32_t sample : candidates) {
-        // the nodes the sample's force goes to, with weights
-        std::int32_t nodes[3] = {0, 0, 0};
-        double weight = 1.0;
-        int nn = 1;
-        if (sample < ns) {
-          nodes[0] = t.surface_nodes[static_cast<std::size_t>(sample)];
-        } else {
+        if (has_triangles) {
+          if (sample < ns) continue;  // triangles are integrated from their centroid leaves
           const Triangle& tri = t.model.surface_triangles[static_cast<std::size_t>(sample - ns)];
-          nodes[0] = tri.v[0];
-          nodes[1] = tri.v[1];
-          nodes[2] = tri.v[2];
-          nn = 3;
-          weight = 1.0 / 3.0;
-        }
-        bool held = false;
-        for (int k = 0; k < nn; ++k) held = held || t.held[static_cast<std::size_t>(nodes[k])] != 0;
-        if (held) continue;  // held by jaws: no contact
-        // Projected penalty: the sample is pushed along the surface normal (inwards for a volume,
-        // away from the side the tool came from for a sheet) until it clears the capsule. Pushing
-        // along the normal, not radially from the tool, keeps a sheet from sliding off a thin tip
-        // and opening a hole; the side is taken from the previous sub-step so a tool that has
-        // pushed a sample past its own axis keeps pushing it forwards, never through.
-        const Vec3& x = t.sample_pos[static_cast<std::size_t>(sample)];
-        const Vec3& nrm = t.sample_normal[static_cast<std::size_t>(sample)];
-        double best_depth = 0.0;
-        Vec3 best_vel, best_n;
-        for (int c = 0; c < ncap; ++c) {
-          double s = 0.0;
-          const Vec3 q = detail::closest_on_segment(caps[c].p0, caps[c].p1, x, &s);
-          const double reach = caps[c].radius + pad;
-          const Vec3 r = x - q;
-          if (norm2(r) > 4.0 * reach * reach) continue;  // far: cheap reject
-          Vec3 push = -1.0 * nrm;
-          if (!t.closed_surface) {
-            const Vec3 q_prev = q - h * ((1.0 - s) * caps[c].v0 + s * caps[c].v1);
-            push = dot(x - q_prev, nrm) >= 0.0 ? nrm : -1.0 * nrm;
+          const Vec3& x0 = t.state.pos[static_cast<std::size_t>(tri.v[0])];
+          const Vec3& x1 = t.state.pos[static_cast<std::size_t>(tri.v[1])];
+          const Vec3& x2 = t.state.pos[static_cast<std::size_t>(tri.v[2])];
+          const Vec3& centroid = t.sample_pos[static_cast<std::size_t>(sample)];
+          const double cr = std::max({norm(x0 - centroid), norm(x1 - centroid), norm(x2 - centroid)});
+          bool near = false;
+          for (int c = 0; c < ncap && !near; ++c) {
+            double s = 0.0;
+            const Vec3 q = detail::closest_on_segment(caps[c].p0, caps[c].p1, centroid, &s);
+            const double r = caps[c].radius + pad + cr;
+            near = norm2(centroid - q) <= r * r;
           }
-          const double along = dot(r, push);
-          const double lateral2 = norm2(r - along * push);
-          if (lateral2 >= reach * reach || along < -reach) continue;
-          // clearance along the push direction from the capsule's cross-section at this lateral offset
-          const double clear = std::sqrt(reach * reach - lateral2);
-          const double depth = clear - along;
-          if (depth > best_depth) {
-            best_depth = depth;
-            best_vel = (1.0 - s) * caps[c].v0 + s * caps[c].v1;
-            best_n = push;
+          if (!near) continue;
+          const Vec3 area_normal = cross(x1 - x0, x2 - x0);
+          const double area2 = norm(area_normal);
+          if (!(area2 > 0.0)) continue;  // collapsed triangle: no normal, no area
+          const Vec3 nrm = area_normal / area2;
+          const double max_edge = std::max({norm(x1 - x0), norm(x2 - x1), norm(x0 - x2)});
+          const int sub = std::clamp(static_cast<int>(std::ceil(max_edge / quad_spacing)), 1, 48);
+          const double inv = 1.0 / sub;
+          const double a_q = 0.5 * area2 * inv * inv;  // m^2 per quadrature point
+          const double kq = kappa * a_q, cq = c_area * a_q;
+          // centroids of the sub^2 triangles of a uniform subdivision: every point stands for the
+          // same area and none is shared with a neighbouring triangle
+          for (int i = 0; i < sub; ++i) {
+            for (int j = 0; i + j < sub; ++j) {
+              for (int up = 0; up < 2; ++up) {
+                if (up == 1 && i + j > sub - 2) continue;
+                const double third = up == 0 ? 1.0 / 3.0 : 2.0 / 3.0;
+                const double b1 = (i + third) * inv, b2 = (j + third) * inv, b0 = 1.0 - b1 - b2;
+                const Vec3 x = b0 * x0 + b1 * x1 + b2 * x2;
+                Vec3 push, vel;
+                const double depth = point_depth(caps, ncap, x, nrm, t.closed_surface, pad, h, &push, &vel);
+                if (depth <= 0.0) continue;
+                deposit(tri.v[0], b0, kq, cq, depth, push, vel);
+                deposit(tri.v[1], b1, kq, cq, depth, push, vel);
+                deposit(tri.v[2], b2, kq, cq, depth, push, vel);
+              }
+            }
           }
+        } else {
+          const std::int32_t node = t.surface_nodes[static_cast<std::size_t>(sample)];
+          const Vec3& x = t.sample_pos[static_cast<std::size_t>(sample)];
+          const Vec3& nrm = t.sample_normal[static_cast<std::size_t>(sample)];
+          Vec3 push, vel;
+          const double depth = point_depth(caps, ncap, x, nrm, t.closed_surface, pad, h, &push, &vel);
+          if (depth <= 0.0) continue;
+          const double a = t.node_area[static_cast<std::size_t>(node)];
+          deposit(node, 1.0, kappa * a, c_area * a, depth, push, vel);
         }
-        if (best_depth <= 0.0) continue;
-        const Vec3 n = best_n;
-        for (int k = 0; k < nn; ++k) {
+      }
+      // one penalty spring per touched node: its share of the pressure, anchored where the summed
+      // force k (anchor - x) puts it, damped towards the tool's (weighted) velocity
+      std::sort(t.contact_touched.begin(), t.contact_touched.end());
+      for (const std::int32_t node : t.contact_touched) {
+        const auto u = static_cast<std::size_t>(node);
+        const double k = t.contact_k[u];
+        if (k > 0.0) {
           ContactRecord rec;
           rec.instrument = static_cast<std::int32_t>(ii);
           rec.tissue = static_cast<std::int32_t>(ti);
-          rec.node = nodes[k];
-          rec.normal = n;
-          rec.depth = best_depth;
-          rec.primary = k == 0;
-          // force k*w*depth along n: a spring of stiffness k*w to the node pushed out by depth
-          rec.spring.node = nodes[k];
-          rec.spring.anchor = t.state.pos[static_cast<std::size_t>(nodes[k])] + best_depth * n;
-          rec.spring.anchor_vel = best_vel;
-          rec.spring.stiffness = weight * t.contact_stiffness;
-          rec.spring.damping = weight * t.contact_damping;
+          rec.node = node;
+          const double fn = norm(t.contact_f[u]);
+          rec.normal = fn > 0.0 ? t.contact_f[u] / fn : Vec3{0.0, 0.0, 1.0};
+          rec.depth = t.contact_depth[u];
+          rec.primary = true;
+          rec.spring.node = node;
+          rec.spring.anchor = t.state.pos[u] + t.contact_f[u] / k;
+          rec.spring.anchor_vel = t.contact_c[u] > 0.0 ? t.contact_cv[u] / t.contact_c[u] : Vec3{};
+          rec.spring.stiffness = k;
+          rec.spring.damping = t.contact_c[u];
           contacts.push_back(rec);
         }
+        t.contact_k[u] = 0.0;
+        t.contact_f[u] = Vec3{};
+        t.contact_c[u] = 0.0;
+        t.contact_cv[u] = Vec3{};
+        t.contact_depth[u] = 0.0;
       }
+      t.contact_touched.clear();
     }
   }
   cap_contact_stiffness(h);
@@ -229,21 +353,20 @@ void World::Impl::detect_contacts(double h) {
 
 void World::Impl::cap_contact_stiffness(double h) {
   // A contact spring is found at the start of a collision sub-step and then held, its anchor fixed,
-  // for the whole sub-step h (s). On a node of mass m (kg) a summed contact stiffness k (N/m)
-  // swings the node at w = sqrt(k/m) rad/s. An explicit integrator follows that swing: started at
-  // depth d, the node is at d*cos(w*t), so for w*h > pi/2 the held spring carries it through the
-  // surface and out the other side within the sub-step, and for w*h > pi it comes back towards the
-  // tool before the contact is looked at again and lands deeper the next sub-step. On the flap
-  // drill's 12.5 mg sheet nodes, 200 N/m at h = 1 ms is w*h = 4: the depth grew about 2.4x every 2
-  // ms from some 10 um until a spring tore, and whether it started hung on 0.1 ms or float32
-  // changes of the tool path. Holding the summed stiffness of a free node to (pi/2)^2 m/h^2 keeps
-  // w*h <= pi/2: the spring only pushes the node out, never through (about 31 N/m on those nodes at
-  // 1 ms; the 0.125-1 g abdominal-wall nodes keep their 200 N/m). Damping is scaled alike. Backward
-  // Euler damps the swing within its own step (it cannot overshoot), so implicit tissues keep
-  // theirs.
+  // for the whole sub-step h (s). Symplectic Euler and backward Euler integrate attachments
+  // implicitly (step.cpp, implicit_euler.cpp): the node relaxes towards the anchor and cannot
+  // overshoot, whatever k/m, so their contact keeps its full stiffness. The thesis's forward Euler
+  // and velocity Verlet apply attachments explicitly: a node of mass m (kg) swings on a summed
+  // stiffness k (N/m) at w = sqrt(k/m), and for w*h > pi/2 the held spring carries it through the
+  // surface within the sub-step (on the flap drill's 12.5 mg sheet nodes 200 N/m at 1 ms is
+  // w*h = 4; the depth grew 2.4x every 2 ms until a spring tore). For those two integrators the
+  // summed stiffness of a free node is held to (pi/2)^2 m/h^2, damping scaled alike.
   if (contacts.empty() || !(h > 0.0)) return;
   constexpr double kQuarterTurn2 = 2.4674011002723395;  // (pi/2)^2
   const double k_per_kg = kQuarterTurn2 / (h * h);      // N/m per kg of node mass
+  auto explicit_attachments = [](Integrator i) {
+    return i == Integrator::kForwardEulerWang || i == Integrator::kVelocityVerlet;
+  };
   for (const detail::ContactRecord& c : contacts)
     tissues[static_cast<std::size_t>(c.tissue)].contact_k[static_cast<std::size_t>(c.node)] +=
         c.spring.stiffness;
@@ -252,8 +375,8 @@ void World::Impl::cap_contact_stiffness(double h) {
     const std::size_t n = static_cast<std::size_t>(c.node);
     const double k_sum = t.contact_k[n];
     const double k_max = t.model.node_mass[n] * k_per_kg;
-    if (t.settings.integrator != Integrator::kImplicitEuler &&
-        t.model.node_kind[n] == NodeKind::kFree && k_max > 0.0 && k_sum > k_max) {
+    if (explicit_attachments(t.settings.integrator) && t.model.node_kind[n] == NodeKind::kFree &&
+        k_max > 0.0 && k_sum > k_max) {
       const double scale = k_max / k_sum;
       c.spring.stiffness *= scale;
       c.spring.damping *= scale;

@@ -12,9 +12,10 @@ namespace {
 
 // Is x between the open jaws? Jaw frame at the hinge: a along the axis, y in the opening plane,
 // z across it. The wedge widens with a (half angle = jaw_opening / 2); everything is padded by the
-// jaw radius, the node's contact radius and the grasp margin.
-bool between_jaws(const InstrumentDef& d, const InstrumentPose& p, const Vec3& x, double node_radius,
+// jaw radius, a fixed node reach (kGraspNodeReach, the same on every mesh) and the grasp margin.
+bool between_jaws(const InstrumentDef& d, const InstrumentPose& p, const Vec3& x,
                   detail::GraspRecord* rec) {
+  const double node_radius = detail::kGraspNodeReach;
   const Vec3 u = cross(p.jaw_plane_normal, p.axis);
   const Vec3 r = x - p.hinge;
   const double a = dot(r, p.axis);
@@ -70,8 +71,7 @@ void World::Impl::update_grasps_at_step_start() {
       for (const std::int32_t node : t.surface_nodes) {
         if (t.model.node_kind[static_cast<std::size_t>(node)] != NodeKind::kFree) continue;
         detail::GraspRecord rec;
-        if (!between_jaws(inst.def, inst.pose, t.state.pos[static_cast<std::size_t>(node)],
-                          t.node_radius, &rec)) {
+        if (!between_jaws(inst.def, inst.pose, t.state.pos[static_cast<std::size_t>(node)], &rec)) {
           continue;
         }
         const double d = std::hypot(rec.y, rec.z);
@@ -83,16 +83,19 @@ void World::Impl::update_grasps_at_step_start() {
     }
     if (layer >= 0) {
       detail::TissueRuntime& t = tissues[static_cast<std::size_t>(layer)];
+      detail::prepare_contact_scratch(t);  // the node areas
       std::int32_t n = 0;
       for (const std::int32_t node : t.surface_nodes) {
         if (t.model.node_kind[static_cast<std::size_t>(node)] != NodeKind::kFree) continue;
         detail::GraspRecord rec;
-        if (!between_jaws(inst.def, inst.pose, t.state.pos[static_cast<std::size_t>(node)],
-                          t.node_radius, &rec)) {
+        if (!between_jaws(inst.def, inst.pose, t.state.pos[static_cast<std::size_t>(node)], &rec)) {
           continue;
         }
         rec.tissue = layer;
         rec.node = node;
+        // the grasp holds a stiffness per area of held surface, so the hold does not depend on
+        // how many nodes the mesh puts between the jaws
+        rec.area_weight = t.node_area[static_cast<std::size_t>(node)] / detail::kGraspReferenceArea;
         inst.grasps.push_back(rec);
         inst.grasped_public.push_back({tissue_id(layer), node});
         ++t.held[static_cast<std::size_t>(node)];

@@ -124,7 +124,8 @@ StableStepEstimate estimate_stable_step(const TissueModel& model, const TissueSt
   est.omega_max = std::sqrt(w2);
   const double inf = std::numeric_limits<double>::infinity();
   switch (integrator) {
-    case Integrator::kImplicitEuler: est.dt_max = inf; break;
+    case Integrator::kImplicitEuler:
+    case Integrator::kProjective: est.dt_max = inf; break;
     case Integrator::kSymplecticEuler:
     case Integrator::kVelocityVerlet: {
       const double c = gershgorin_damping(model, inputs);

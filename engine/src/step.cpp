@@ -23,6 +23,9 @@ void StepWorkspace::Impl::prepare(const TissueModel& model) {
     rhs.assign(3 * n, 0.0);
     delta.assign(3 * n, 0.0);
     fixed.assign(n, 0);
+    att_k.assign(n, 0.0);
+    att_c.assign(n, 0.0);
+    att_f.assign(n, Vec3{});
     ldlt_analyzed = false;
   }
   for (std::size_t i = 0; i < n; ++i) fixed[i] = model.node_kind[i] != NodeKind::kFree ? 1 : 0;
@@ -34,13 +37,14 @@ const char* integrator_name(Integrator integrator) {
     case Integrator::kSymplecticEuler: return "symplectic-euler";
     case Integrator::kVelocityVerlet: return "velocity-verlet";
     case Integrator::kImplicitEuler: return "implicit-euler";
+    case Integrator::kProjective: return "projective";
   }
   return "unknown";
 }
 
 bool parse_integrator(const char* name, Integrator* out) {
   for (Integrator i : {Integrator::kForwardEulerWang, Integrator::kSymplecticEuler,
-                       Integrator::kVelocityVerlet, Integrator::kImplicitEuler}) {
+                       Integrator::kVelocityVerlet, Integrator::kImplicitEuler, Integrator::kProjective}) {
     if (std::strcmp(name, integrator_name(i)) == 0) {
       *out = i;
       return true;
@@ -54,6 +58,10 @@ namespace detail {
 void implicit_euler_substep(const TissueModel& model, TissueState& state, const StepInputs& inputs,
                             const ImplicitSettings& settings, double h, StepWorkspace::Impl& ws,
                             StepReport& report);
+// projective.cpp
+void projective_substep(const TissueModel& model, TissueState& state, const StepInputs& inputs,
+                        const ProjectiveSettings& settings, double h, StepWorkspace::Impl& ws,
+                        StepReport& report);
 }  // namespace detail
 
 namespace {
@@ -77,12 +85,61 @@ void forces_at(const TissueModel& model, const TissueState& s, const StepInputs&
   compute_forces(model, s.pos, s.vel, s.external_force, inputs, force);
 }
 
+// Symplectic Euler with the attachments (contact, grasp, inter-tissue springs) taken implicitly,
+// node by node: a zero-rest-length spring k, c to an anchor a moving at va, with x1 = x0 + h v1,
+//   m (v1 - v0) = h [f(x0, v0) + sum k (a - x0 - h v1) + c (va - v1)]
+//   v1 = (m v0 + h f + h sum (k (a - x0) + c va)) / (m + h sum c + h^2 sum k).
+// This is backward Euler for the attachment part (the node relaxes towards its anchor and cannot
+// overshoot it, whatever k/m), and the familiar explicit step for the springs of the tissue, whose
+// stable step the tissue's own sub-steps respect. So a stiff contact on a light node is stable
+// without softening it; the cost is a few flops per attached node.
+void symplectic_substep(const TissueModel& model, TissueState& s, const StepInputs& inputs, double h,
+                        StepWorkspace::Impl& ws) {
+  const std::int32_t n = model.node_count();
+  const NodeKind* kind = model.node_kind.data();
+  const double* mass = model.node_mass.data();
+  std::vector<Vec3>& f = ws.force;
+  StepInputs no_attachments = inputs;
+  no_attachments.attachments = {};
+  compute_forces(model, s.pos, s.vel, s.external_force, no_attachments, f);
+  for (const Attachment& at : inputs.attachments) {
+    if (at.node < 0 || at.node >= n) continue;
+    const auto u = static_cast<std::size_t>(at.node);
+    ws.att_k[u] += at.stiffness;
+    ws.att_c[u] += at.damping;
+    ws.att_f[u] += (at.anchor - s.pos[u]) * at.stiffness + at.anchor_vel * at.damping;
+  }
+  for (std::int32_t i = 0; i < n; ++i) {
+    const auto u = static_cast<std::size_t>(i);
+    const bool free = kind[u] == NodeKind::kFree;
+    if (ws.att_k[u] != 0.0 || ws.att_c[u] != 0.0) {
+      const Vec3 v0 = s.vel[u];
+      if (free)
+        s.vel[u] = (v0 * mass[u] + (f[u] + ws.att_f[u]) * h) /
+                   (mass[u] + h * ws.att_c[u] + h * h * ws.att_k[u]);
+      // the reported force includes the attachments at the start of the sub-step, as compute_forces
+      f[u] += ws.att_f[u] - v0 * ws.att_c[u];
+      ws.att_k[u] = 0.0;
+      ws.att_c[u] = 0.0;
+      ws.att_f[u] = Vec3{};
+    } else if (free) {
+      s.vel[u] += f[u] * (h / mass[u]);
+    }
+    if (free) s.pos[u] += s.vel[u] * h;
+  }
+  advance_constrained_nodes(model, s, h);
+}
+
 void explicit_substep(const TissueModel& model, TissueState& s, const StepInputs& inputs,
                       Integrator integrator, double h, StepWorkspace::Impl& ws) {
   const std::int32_t n = model.node_count();
   const NodeKind* kind = model.node_kind.data();
   const double* mass = model.node_mass.data();
   std::vector<Vec3>& f = ws.force;
+  if (integrator == Integrator::kSymplecticEuler) {
+    symplectic_substep(model, s, inputs, h, ws);
+    return;
+  }
   forces_at(model, s, inputs, f);
   switch (integrator) {
     case Integrator::kForwardEulerWang:
@@ -94,14 +151,7 @@ void explicit_substep(const TissueModel& model, TissueState& s, const StepInputs
         s.vel[u] += f[u] * (h / mass[u]);
       }
       break;
-    case Integrator::kSymplecticEuler:
-      for (std::int32_t i = 0; i < n; ++i) {
-        const auto u = static_cast<std::size_t>(i);
-        if (kind[u] != NodeKind::kFree) continue;
-        s.vel[u] += f[u] * (h / mass[u]);
-        s.pos[u] += s.vel[u] * h;
-      }
-      break;
+    case Integrator::kSymplecticEuler: break;  // above
     case Integrator::kVelocityVerlet: {
       // kick (half), drift, recompute, kick (half); velocity-dependent forces in the second
       // evaluation use the half-step velocity.
@@ -120,7 +170,8 @@ void explicit_substep(const TissueModel& model, TissueState& s, const StepInputs
       }
       return;  // constrained nodes already advanced
     }
-    case Integrator::kImplicitEuler: break;  // not explicit
+    case Integrator::kImplicitEuler:
+    case Integrator::kProjective: break;  // not explicit
   }
   advance_constrained_nodes(model, s, h);
 }
@@ -141,6 +192,8 @@ StepReport step(const TissueModel& model, TissueState& state, const StepInputs& 
   for (int sub = 0; sub < substeps; ++sub) {
     if (settings.integrator == Integrator::kImplicitEuler)
       detail::implicit_euler_substep(model, state, inputs, settings.implicit, h, ws, report);
+    else if (settings.integrator == Integrator::kProjective)
+      detail::projective_substep(model, state, inputs, settings.projective, h, ws, report);
     else
       explicit_substep(model, state, inputs, settings.integrator, h, ws);
   }

@@ -18,6 +18,10 @@ struct StepWorkspace::Impl {
   std::vector<double> rhs;        // (3n)
   std::vector<double> delta;      // (3n)
   std::vector<std::uint8_t> fixed;  // (n) 1 for pinned and kinematic nodes
+  // implicit attachments of the explicit integrators (step.cpp), per node, zero between uses
+  std::vector<double> att_k;        // (n) N/m, summed attachment stiffness
+  std::vector<double> att_c;        // (n) N*s/m, summed attachment damping
+  std::vector<Vec3> att_f;          // (n) N, sum of k (anchor - x0) + c anchor_vel
   detail::BlockSystem system;
   detail::BlockCg cg;
   // sparse Cholesky path (allocates in factorisation; the CG path does not)
@@ -26,6 +30,27 @@ struct StepWorkspace::Impl {
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
   bool ldlt_analyzed = false;
   Eigen::VectorXd eigen_rhs, eigen_sol;
+
+  // projective.cpp: the prefactored scalar matrix over the free nodes and its bookkeeping
+  struct Projective {
+    const TissueModel* model = nullptr;   // the model the pattern and weights were built for
+    std::size_t model_springs = 0, model_nodes = 0;
+    double h = 0.0;                       // s, the sub-step the matrix was factored for
+    bool factored = false;
+    std::vector<std::int32_t> free_index;  // (n) row of a free node, -1 for pinned/kinematic
+    std::vector<std::int32_t> free_nodes;  // (nfree) node of each row
+    std::vector<double> spring_weight;     // (nspring) w_e = max(k, P/L), N/m
+    std::vector<double> att_factored;      // (n) h^2 k + h c of attachments held in the factor
+    std::vector<double> att_now;           // (n) the same for this sub-step's attachments
+    std::vector<std::int32_t> att_nodes;   // nodes with att_now > 0 (scratch)
+    std::vector<Eigen::Triplet<double>> triplets;
+    Eigen::SparseMatrix<double> a;
+    Eigen::SimplicialLLT<Eigen::SparseMatrix<double>> llt;
+    bool analyzed = false;
+    Eigen::MatrixXd rhs, sol;              // (nfree, 3)
+    std::vector<Vec3> v_prev, v_prev2;     // (n) Chebyshev history
+    std::uint64_t factorizations = 0;      // numeric factorizations so far (reported and tested)
+  } projective;
 
   /// Sizes every buffer for `model` (no-op when already sized).
   void prepare(const TissueModel& model);

@@ -71,22 +71,41 @@ class NodeTree {
   double fatten_ = 0.0;
 };
 
+struct TissueRuntime;
+/// Sizes the per-node contact scratch and the lumped node areas of a tissue (contact.cpp);
+/// allocates only the first time.
+void prepare_contact_scratch(TissueRuntime& t);
+
 // ---- runtime records ----
+
+/// m^2: TissueDef::contact_stiffness (and contact_damping) is given per this much pressed surface,
+/// so the contact is a pressure per depth, kappa = contact_stiffness / 1 mm^2 (200 -> 2e8 Pa/m),
+/// and what the tool feels is the same on every mesh of a surface.
+inline constexpr double kContactReferenceArea = 1e-6;
+/// m^2: InstrumentDef::grasp_stiffness (and grasp_damping) is given per this much held surface (a
+/// node of a 5 mm mesh, the meshes the drills were tuned on), so the grip's stiffness is per held
+/// area, not per held node.
+inline constexpr double kGraspReferenceArea = 25e-6;
+/// m: how far beyond the jaw radius and grasp_margin a surface node still counts as between the
+/// jaws. It was the sample radius (0.4 x the mean surface edge), which made a coarse mesh grasp
+/// more; fixed at the value of the 5 mm meshes the drills were tuned on.
+inline constexpr double kGraspNodeReach = 0.002;
 
 struct ContactRecord {
   std::int32_t instrument = 0;
   std::int32_t tissue = 0;
   std::int32_t node = 0;
   Vec3 normal;           // unit, from the tool towards the sample
-  double depth = 0.0;    // m, > 0, overlap of the sample sphere with the tool capsule
-  Attachment spring;     // the penalty spring applied to the node (stiffness = k * weight)
-  bool primary = true;   // first record of its sample (counts the contact once)
+  double depth = 0.0;    // m, > 0, deepest penetration of the tool into the surface at this node
+  Attachment spring;     // the penalty spring applied to the node (its share of the pressure)
+  bool primary = true;   // counts the contact (one record per instrument, tissue and node)
 };
 
 struct GraspRecord {
   std::int32_t tissue = 0;
   std::int32_t node = 0;
   double a = 0, y = 0, z = 0;  // m, node offset from the hinge in the jaw frame (axis, open dir, normal)
+  double area_weight = 1.0;    // node area / kGraspReferenceArea: scales grasp_stiffness and damping
 };
 
 struct TissueRuntime {
@@ -124,6 +143,14 @@ struct TissueRuntime {
   std::vector<std::int32_t> target_nodes;   // nodes with a target, in the order first set
                                             // (reserved to the model's kinematic node count)
   std::uint32_t step_flags = 0;             // scratch: OR of this tissue's flags in the current step
+  // [scale] contact and grasp per area (contact.cpp, grasp.cpp); sized on the first sub-step
+  std::vector<double> node_area;            // (nnode) m^2, lumped rest surface area (1/3 per triangle)
+  std::vector<Vec3> contact_f;              // (nnode) N, scratch: summed penalty force
+  std::vector<Vec3> contact_cv;             // (nnode) N*s/m * m/s, scratch: damping-weighted tool velocity
+  std::vector<double> contact_c;            // (nnode) N*s/m, scratch: summed contact damping
+  std::vector<double> contact_depth;        // (nnode) m, scratch: deepest penetration at the node
+  std::vector<std::int32_t> contact_touched;  // scratch: nodes with a non-zero contact_k
+  double centroid_reach = 0.0;              // m, largest centroid-to-vertex distance (this sub-step)
 };
 
 struct GraspSpring {

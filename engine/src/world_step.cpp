@@ -46,8 +46,8 @@ void World::Impl::build_substep_attachments(double h) {
     for (const detail::GraspRecord& g : inst.grasps) {
       const Vec3 anchor = p.hinge + g.a * p.axis + g.y * u + g.z * p.jaw_plane_normal;
       const Vec3 before = q.hinge + g.a * q.axis + g.y * uq + g.z * q.jaw_plane_normal;
-      const Attachment a{g.node, anchor, (anchor - before) * inv, inst.def.grasp_stiffness,
-                         inst.def.grasp_damping};
+      const Attachment a{g.node, anchor, (anchor - before) * inv,
+                         g.area_weight * inst.def.grasp_stiffness, g.area_weight * inst.def.grasp_damping};
       tissues[static_cast<std::size_t>(g.tissue)].attachments.push_back(a);
       grasp_springs.push_back({static_cast<std::int32_t>(ii), g.tissue, a});
     }

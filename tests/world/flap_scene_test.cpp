@@ -101,9 +101,13 @@ TEST_CASE("flap scene: grasp the free edge, retract, expose the target, release"
   REQUIRE(world.event_counts(grasper).grasp == 1);
   const int grasped = world.grasped_count(grasper);
   CHECK(grasped >= 2);
-  // retract: lift and pull the edge back over the hinge
-  drive(world, grasper, Vec3{0.0, 0.0, 0.035}, 0.05, true, roll, 1000, timer);
-  drive(world, grasper, Vec3{0.0, -0.03, 0.05}, 0.05, true, roll, 800, timer);
+  // the jaws took the flap, not the wall under it (they took the wall while the grasp counted a
+  // node as between the jaws by its sample radius, 4 mm on the 1 cm wall: the flap stayed down
+  // and the wall's lifted top exposed the target)
+  for (const GraspedNode& gn : world.grasped_nodes(grasper)) CHECK(gn.tissue == sheet);
+  // retract: lift and fold the edge back over the hinge (the path of the drill's expert)
+  drive(world, grasper, Vec3{0.0, -0.01, 0.045}, 0.05, true, roll, 1000, timer);
+  drive(world, grasper, Vec3{0.0, -0.07, 0.012}, 0.05, true, roll, 1400, timer);
   drive(world, grasper, world.instrument_tip(grasper), 0.0, true, roll, 500, timer);  // hold
   const double exposed = world.region_exposed_fraction(target);
   INFO("exposed " << exposed << " grasped " << grasped << " max strain " << world.max_strain(sheet));

@@ -28,10 +28,17 @@ enum class Integrator : std::uint8_t {
   /// Backward Euler solved by Newton's method with the analytic spring Jacobian, including the
   /// geometric stiffness of preloaded springs, and a CG (default) or sparse Cholesky solve.
   kImplicitEuler = 3,
+  /// Backward Euler solved by a quasi-Newton iteration with a constant, prefactored matrix: Liu et
+  /// al. 2013's local/global ("projective") method for mass-spring systems, generalised to
+  /// preloads, damping and attachments, with Chebyshev acceleration (Wang 2015). The residual is
+  /// exactly the one kImplicitEuler solves, so converged results agree; the matrix is factored once
+  /// per model and sub-step length and again only when an attachment needs more stiffness than it
+  /// holds (new grasps or contacts; see ProjectiveSettings).
+  kProjective = 4,
 };
 
 /// Stable, documented names: "forward-euler-wang", "symplectic-euler", "velocity-verlet",
-/// "implicit-euler".
+/// "implicit-euler", "projective".
 const char* integrator_name(Integrator integrator);
 /// Parses a name given by integrator_name(); returns false if unknown.
 bool parse_integrator(const char* name, Integrator* out);
@@ -65,11 +72,30 @@ struct ImplicitSettings {
   double linear_tolerance = 1e-10;     // CG relative residual
 };
 
+/// Settings of Integrator::kProjective. Its matrix is
+///   A = M + h Gamma + sum_e (h^2 w_e + h c_e) (e_a - e_b)(e_a - e_b)^T + diag(h^2 k_att + h c_att),
+/// one scalar n x n block (the same for x, y and z) over the free nodes, with w_e = max(k_e, P_e/L_e)
+/// (a preloaded spring T = P + k (l - L) is a spring of rest length L - P/k, Liu's form, for k > 0;
+/// the P/L term keeps a spring with k = 0 and P > 0, or P > k L, covered by the matrix).
+struct ProjectiveSettings {
+  int max_iterations = 12;             // quasi-Newton iterations per sub-step (the haptic budget)
+  double tolerance = 1e-6;             // relative residual (as ImplicitSettings) that stops early
+  double chebyshev_rho = 0.8;          // spectral-radius estimate for Chebyshev; 0 = off
+  int chebyshev_start = 2;             // plain iterations before the acceleration starts
+  /// An attachment's h^2 k + h c may exceed the factored diagonal by this factor before the matrix
+  /// is refactored (stiffer attachments than the factor holds slow or break the convergence).
+  double attachment_slack = 1.0;
+  /// When the matrix is refactored, attached nodes get this multiple of their current attachment
+  /// diagonal, so a contact that grows a little does not refactor again.
+  double attachment_reserve = 2.0;
+};
+
 struct StepSettings {
   Integrator integrator = Integrator::kSymplecticEuler;
   double dt = 1e-3;      // s, the step; split into `substeps` equal sub-steps
   int substeps = 1;
   ImplicitSettings implicit;
+  ProjectiveSettings projective;
 };
 
 /// Bit flags of what went wrong in a step (third error tier: numeric trouble at run time).
@@ -85,9 +111,10 @@ enum StepFlags : std::uint32_t {
 
 struct StepReport {
   std::uint32_t flags = kStepOk;
-  int newton_iterations = 0;     // summed over sub-steps
+  int newton_iterations = 0;     // summed over sub-steps (projective: its iterations)
   int linear_iterations = 0;     // summed over sub-steps
   double residual = 0.0;         // last relative Newton residual (implicit only)
+  int factorizations = 0;        // projective: numeric factorizations of its matrix in this step
 };
 
 /// Scratch memory for step(); reusable across steps of any model (it grows on first use).
