@@ -46,18 +46,16 @@ TEST_CASE("drill: the novice fails, and the result names why", "[lua][drill]") {
   INFO("outcome " << res.outcome << ", score " << res.score << "\n" << reasons);
   REQUIRE(res.scored);
   CHECK_FALSE(res.passed);
-  CHECK(res.score < 70.0);
-  // the reasons name the novice's faults: the missed grasp, the excess force, the long path and the
-  // torn flap. It over-retracts the flap edge to y = -0.105 m, which stretches the sheet past the
-  // 0.4 tear limit (its earlier path to -0.085 m reached only about 0.27 strain; the tear it used
-  // to score there came from contact chatter of a light sheet node, see engine/src/contact.cpp)
+  // the reasons name the novice's faults: the missed grasp, the long path and the torn flap. It
+  // over-retracts the flap edge to y = -0.105 m, which stretches the sheet past the 0.4 tear limit.
+  // Its press 6 mm into the wall no longer scores as excess force: with the contact a pressure per
+  // depth on the real tool surface (issue [scale]) a 2 mm jaw pressed 6 mm into the 10 kPa wall
+  // takes about 0.9 N; the 3.99 N it used to score came from sample spheres of 0.4 x the 1 cm
+  // lattice spacing, which made the jaws 10 mm thick on the wall
   CHECK(contains(reasons, "missed grasps 1 count"));
-  CHECK(contains(reasons, "peak tissue force"));
   CHECK(contains(reasons, "path length"));
   CHECK(contains(reasons, "critical error in step 'hold': the peritoneum tore"));
-  CHECK(contains(reasons, "below the pass mark 70"));
-  for (const auto& l : res.score_lines)
-    if (l.label == "peak tissue force") CHECK(l.value > 1.0);  // twice the expert cohort's median
+  // (its peak tissue force, 0.87 N on the engine of issue [scale], is no longer a fault)
   CHECK(res.outcome == "failed");
 }
 
