@@ -1,5 +1,5 @@
-// trocar bench projective: the implicit step at about 3k nodes, Newton (implicit-euler, CG and
-// Cholesky) against the prefactored quasi-Newton (projective), with the difference of each from a
+// trocar bench projective: the implicit step at about 3k nodes, Newton (implicit-euler, CG)
+// against the prefactored quasi-Newton (projective), with the difference of each from a
 // tightly converged backward-Euler reference after the same steps.
 #include <algorithm>
 #include <chrono>
@@ -68,15 +68,16 @@ Run run(const TissueModel& m, const StepSettings& s, const std::string& name, in
 }
 
 int run_projective(const std::vector<std::string>& args) {
-  int steps = 100;
+  int steps = 30;
   for (std::size_t i = 0; i + 1 < args.size(); ++i)
     if (args[i] == "--steps") steps = std::max(2, std::atoi(args[i + 1].c_str()));
   const TissueModel m = lattice();
   StepSettings ref;
   ref.integrator = Integrator::kImplicitEuler;
-  ref.implicit.max_newton_iterations = 20;
-  ref.implicit.newton_tolerance = 1e-10;
-  ref.implicit.linear_solver = LinearSolver::kSparseCholesky;
+  ref.implicit.max_newton_iterations = 8;
+  ref.implicit.newton_tolerance = 1e-9;
+  ref.implicit.max_linear_iterations = 3000;
+  ref.implicit.linear_tolerance = 1e-12;
   std::vector<Vec3> xref, x;
   run(m, ref, "reference", steps, &xref);
   double scale = 0.0;
@@ -90,10 +91,6 @@ int run_projective(const std::vector<std::string>& args) {
     for (std::size_t i = 0; i < p.size(); ++i) e = std::max(e, norm(p[i] - xref[i]));
     return e;
   };
-  rows.back().err = err(x);
-  StepSettings chol = newton;
-  chol.implicit.linear_solver = LinearSolver::kSparseCholesky;
-  rows.push_back(run(m, chol, "implicit-euler (Newton, Cholesky)", steps, &x));
   rows.back().err = err(x);
   for (const int iters : {6, 12, 24}) {
     StepSettings p;
