@@ -83,7 +83,6 @@ void World::Impl::update_grasps_at_step_start() {
     }
     if (layer >= 0) {
       detail::TissueRuntime& t = tissues[static_cast<std::size_t>(layer)];
-      detail::prepare_contact_scratch(t);  // the node areas
       std::int32_t n = 0;
       for (const std::int32_t node : t.surface_nodes) {
         if (t.model.node_kind[static_cast<std::size_t>(node)] != NodeKind::kFree) continue;
@@ -93,9 +92,6 @@ void World::Impl::update_grasps_at_step_start() {
         }
         rec.tissue = layer;
         rec.node = node;
-        // the grasp holds a stiffness per area of held surface, so the hold does not depend on
-        // how many nodes the mesh puts between the jaws
-        rec.area_weight = t.node_area[static_cast<std::size_t>(node)] / detail::kGraspReferenceArea;
         inst.grasps.push_back(rec);
         inst.grasped_public.push_back({tissue_id(layer), node});
         ++t.held[static_cast<std::size_t>(node)];

@@ -105,7 +105,6 @@ struct GraspRecord {
   std::int32_t tissue = 0;
   std::int32_t node = 0;
   double a = 0, y = 0, z = 0;  // m, node offset from the hinge in the jaw frame (axis, open dir, normal)
-  double area_weight = 1.0;    // node area / kGraspReferenceArea: scales grasp_stiffness and damping
 };
 
 struct TissueRuntime {

@@ -46,8 +46,13 @@ void World::Impl::build_substep_attachments(double h) {
     for (const detail::GraspRecord& g : inst.grasps) {
       const Vec3 anchor = p.hinge + g.a * p.axis + g.y * u + g.z * p.jaw_plane_normal;
       const Vec3 before = q.hinge + g.a * q.axis + g.y * uq + g.z * q.jaw_plane_normal;
-      const Attachment a{g.node, anchor, (anchor - before) * inv,
-                         g.area_weight * inst.def.grasp_stiffness, g.area_weight * inst.def.grasp_damping};
+      // the grip is a stiffness per held area (the node's lumped area, from the model), so it does
+      // not depend on how many nodes the mesh puts between the jaws
+      detail::TissueRuntime& gt = tissues[static_cast<std::size_t>(g.tissue)];
+      detail::prepare_contact_scratch(gt);  // the node areas (allocates on first use only)
+      const double w = gt.node_area[static_cast<std::size_t>(g.node)] / detail::kGraspReferenceArea;
+      const Attachment a{g.node, anchor, (anchor - before) * inv, w * inst.def.grasp_stiffness,
+                         w * inst.def.grasp_damping};
       tissues[static_cast<std::size_t>(g.tissue)].attachments.push_back(a);
       grasp_springs.push_back({static_cast<std::int32_t>(ii), g.tissue, a});
     }
