@@ -55,7 +55,8 @@ TEST_CASE("drill: the novice fails, and the result names why", "[lua][drill]") {
   CHECK(contains(reasons, "missed grasps 1 count"));
   CHECK(contains(reasons, "path length"));
   CHECK(contains(reasons, "critical error in step 'hold': the peritoneum tore"));
-  // (its peak tissue force, 0.87 N on the engine of issue [scale], is no longer a fault)
+  CHECK(contains(reasons, "below the pass mark 70"));
+  // (its peak tissue force, about 0.6 N on the engine of issue [scale], is no longer a fault)
   CHECK(res.outcome == "failed");
 }
 
