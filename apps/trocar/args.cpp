@@ -47,6 +47,7 @@ bool Args::parse(const std::vector<std::string>& args) {
         value = args[++i];
       }
       values_[name] = value;
+      all_values_[name].push_back(value);
     } else {
       error_ = "unknown option '" + name + "'";
       return false;
@@ -59,6 +60,11 @@ std::optional<std::string> Args::get(const std::string& option) const {
   auto it = values_.find(option);
   if (it == values_.end()) return std::nullopt;
   return it->second;
+}
+
+std::vector<std::string> Args::get_all(const std::string& option) const {
+  auto it = all_values_.find(option);
+  return it == all_values_.end() ? std::vector<std::string>{} : it->second;
 }
 
 std::string Args::get_or(const std::string& option, const std::string& fallback) const {

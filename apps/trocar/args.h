@@ -21,7 +21,10 @@ class Args {
   const std::string& error() const { return error_; }
 
   bool has(const std::string& flag) const { return flags_set_.count(flag) > 0; }
+  /// The last value of an option (an option given twice keeps the second).
   std::optional<std::string> get(const std::string& option) const;
+  /// Every value of a repeatable option, in command-line order ("--param a=1 --param b=2").
+  std::vector<std::string> get_all(const std::string& option) const;
   std::string get_or(const std::string& option, const std::string& fallback) const;
   /// Parses a numeric option; on a malformed value sets error() and returns false.
   bool get_double(const std::string& option, double fallback, double* out);
@@ -34,6 +37,7 @@ class Args {
   std::set<std::string> flags_, options_;
   std::set<std::string> flags_set_;
   std::map<std::string, std::string> values_;
+  std::map<std::string, std::vector<std::string>> all_values_;
   std::vector<std::string> positional_;
   std::string error_;
 };

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "args.h"
+#include "param_flags.h"
 #include "command.h"
 #include "trocar/text_escape.h"
 
@@ -13,16 +14,17 @@ namespace trocar::app {
 namespace {
 
 int run_check(const std::vector<std::string>& argv) {
-  Args args("check", {"--quiet"}, {"--data"});
+  Args args("check", {"--quiet"}, {"--data", "--param"});
   if (!args.parse(argv)) return usage_error("check", args.error());
   if (args.help()) {
-    std::printf("usage: trocar check SCENARIO.lua [--data DIR] [--quiet]\n");
+    std::printf("usage: trocar check SCENARIO.lua [--data DIR] [--param K=V ...] [--quiet]\n");
     return kExitOk;
   }
   if (args.positional().size() != 1) return usage_error("check", "expected exactly one scenario file");
   const std::string path = args.positional()[0];
   trocar::lua::LoadOptions opt;
   opt.data_root = args.get_or("--data", "");
+  if (std::string why = collect_params(args, &opt.params); !why.empty()) return usage_error("check", why);
   const trocar::lua::LoadResult r = trocar::lua::load_scenario(path, opt);
   if (!r.ok()) {
     for (const auto& p : r.problems) std::fprintf(stderr, "%s\n", escape_control(p.text()).c_str());
@@ -53,13 +55,14 @@ int run_check(const std::vector<std::string>& argv) {
 }
 
 CommandRegistration reg{"check", "validate a scenario file without simulating it",
-                        "usage: trocar check SCENARIO.lua [--data DIR] [--quiet]\n\n"
+                        "usage: trocar check SCENARIO.lua [--data DIR] [--param K=V ...] [--quiet]\n\n"
                         "Loads the scenario in the sandbox, checks every declaration (unknown keys,\n"
                         "missing keys, out-of-range values, unknown materials, missing meshes) and\n"
                         "builds the tissue models. Exit 0 if valid, 1 with every problem listed\n"
                         "as file:line: message.\n"
                         "  --data DIR   folder holding assets/ and scenarios/ (default: found upwards\n"
                         "               from the scenario, or $TROCAR_DATA_DIR)\n"
+                        "  --param K=V  a value for the scenario's `param \"K\"` (repeatable)\n"
                         "  --quiet      print nothing when the scenario is valid",
                         &run_check};
 

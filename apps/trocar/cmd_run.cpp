@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "args.h"
+#include "param_flags.h"
 #include "command.h"
 
 #include "trocar/session/session.h"
@@ -68,12 +69,13 @@ void print_report(const trocar::session::SessionResult& r) {
 }
 
 int run_run(const std::vector<std::string>& argv) {
-  Args args("run", {"--headless", "--realtime", "--view"}, {"--device", "--trainee", "--db", "--data", "--seed", "--attempt"});
+  Args args("run", {"--headless", "--realtime", "--view"}, {"--device", "--trainee", "--db", "--data", "--seed", "--attempt", "--param"});
   if (!args.parse(argv)) return usage_error("run", args.error());
   if (args.positional().size() != 1) return usage_error("run", "expected exactly one scenario file");
   const std::string path = args.positional()[0];
   trocar::lua::LoadOptions opt;
   opt.data_root = args.get_or("--data", "");
+  if (std::string why = collect_params(args, &opt.params); !why.empty()) return usage_error("run", why);
   trocar::lua::LoadResult loaded = trocar::lua::load_scenario(path, opt);
   if (!loaded.ok()) {
     for (const auto& p : loaded.problems) std::fprintf(stderr, "%s\n", escape_control(p.text()).c_str());
@@ -128,7 +130,8 @@ int run_run(const std::vector<std::string>& argv) {
 
 CommandRegistration reg{"run", "run a scored training session from a scenario",
                         "usage: trocar run SCENARIO.lua [--headless | --view] [--device SPEC] [--trainee NAME]\n"
-                        "                  [--db FILE] [--realtime] [--data DIR] [--seed N] [--attempt K]\n\n"
+                        "                  [--db FILE] [--realtime] [--data DIR] [--seed N] [--attempt K]\n"
+                        "                  [--param K=V ...]\n\n"
                         "  --device SPEC   scripted:NAME (a trajectory the scenario ships, e.g.\n"
                         "                  scripted:expert), scripted:FILE.csv, null, plugin:LIB.so\n"
                         "                  (default: the scenario's first trajectory)\n"
@@ -147,6 +150,8 @@ CommandRegistration reg{"run", "run a scored training session from a scenario",
                         "                  instrument (keys: docs/viewer.md); closing the window ends\n"
                         "                  the session, which is still scored and stored\n"
                         "  --data DIR      folder holding assets/ and scenarios/\n"
+                        "  --param K=V     a value for the scenario's `param \"K\"` (repeatable; stored with\n"
+                        "                  the session; `trocar inspect` lists them)\n"
                         "Exit 0 if the session passed, 1 if it failed or could not run.",
                         &run_run};
 

@@ -13,6 +13,14 @@ int replay_through_physics(const std::string& scenario_path, const std::string& 
                            long session_id, double rel_tolerance) {
   trocar::lua::LoadOptions lo;
   lo.data_root = data_root;
+  // the scene is rebuilt with the parameters the session ran with
+  auto params = trocar::session::stored_params(db, session_id);
+  if (!params.ok()) {
+    std::fprintf(stderr, "trocar replay: %s\n", params.error().message().c_str());
+    return kExitFailure;
+  }
+  lo.params = params.value();
+  for (const auto& [k, v] : lo.params) std::printf("scenario parameter %s = %s (as stored)\n", k.c_str(), v.c_str());
   trocar::lua::LoadResult loaded = trocar::lua::load_scenario(scenario_path, lo);
   if (!loaded.ok()) {
     for (const auto& p : loaded.problems) std::fprintf(stderr, "%s\n", p.text().c_str());

@@ -43,8 +43,7 @@ const char* integrator_name(Integrator integrator) {
 }
 
 bool parse_integrator(const char* name, Integrator* out) {
-  for (Integrator i : {Integrator::kForwardEulerWang, Integrator::kSymplecticEuler,
-                       Integrator::kVelocityVerlet, Integrator::kImplicitEuler, Integrator::kProjective}) {
+  for (Integrator i : kAllIntegrators) {
     if (std::strcmp(name, integrator_name(i)) == 0) {
       *out = i;
       return true;

@@ -29,6 +29,14 @@ void bind_declarations(lua_State* L);
 void bind_named_declaration(lua_State* L, const char* kind);
 /// Binds the run-time `sim` functions (they fail outside a running procedure).
 void bind_sim(lua_State* L);
+/// Binds `param` (scenario_params.cpp) with the host's values.
+void bind_params(lua_State* L, const std::map<std::string, std::string>& given);
+/// The `param` declarations the file made, in order.
+std::vector<ScenarioParam> declared_params(lua_State* L);
+/// A problem for each host value whose name the scenario does not declare.
+void check_given_params(const std::map<std::string, std::string>& given,
+                        const std::vector<ScenarioParam>& declared, const std::string& chunk_name,
+                        std::vector<Problem>* problems);
 /// Reads the recorded declarations in call order.
 std::vector<Decl> recorded_declarations(lua_State* L);
 

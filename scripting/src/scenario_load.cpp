@@ -266,13 +266,16 @@ LoadResult load_impl(const std::string& code, const std::string& chunk_name,
   }
   detail::bind_declarations(L);
   detail::bind_sim(L);
+  detail::bind_params(L, options.params);
 
-  // run the file: it only records declarations
+  // run the file: it records declarations (and reads its parameters)
   Result<void> r = s->sandbox_->run_string(code, chunk_name);
   if (!r.ok()) {
     out.problems.push_back(detail::problem_from_lua_message(r.error().message(), chunk_name));
     return out;
   }
+  s->params = detail::declared_params(L);
+  detail::check_given_params(options.params, s->params, chunk_name, &out.problems);
 
   detail::SceneContext ctx;
   ctx.data_root = s->data_root;

@@ -1,4 +1,5 @@
-// region "name" { tissue =, box = | sphere = | nodes =, tip_tolerance =, cover_radius = }
+// region "name" { kind =, label =, tissue =, box = | sphere = | nodes =, tip_tolerance =,
+//                 cover_radius = }
 #include <limits>
 
 #include "scene_readers.h"
@@ -13,6 +14,11 @@ void read_region(ScenePass& p, const Decl& d) {
   RegionDef rd;
   rd.name = d.name;
   rd.tissue = r.string("tissue");
+  if (const std::string kind = r.string("kind", "plain"); !parse_region_kind(kind.c_str(), &rd.kind))
+    r.problem(with_suggestion(r.what() + ": unknown kind '" + kind + "' (plain, landmark, danger, defect, mpo)",
+                              kind, {"plain", "landmark", "danger", "defect", "mpo"}));
+  rd.label = r.string("label");
+  if (rd.label.size() > 80) r.problem(r.what() + ": label is longer than 80 bytes");
   const int shapes = r.has("box") + r.has("sphere") + r.has("nodes");
   if (shapes != 1) r.problem(r.what() + ": needs exactly one of box, sphere, nodes");
   if (int t = r.push_table("box")) {

@@ -31,7 +31,9 @@ std::vector<std::string> scheme_names() {
 }
 
 std::vector<std::string> integrator_names() {
-  return {"forward-euler-wang", "symplectic-euler", "velocity-verlet", "implicit-euler"};
+  std::vector<std::string> out;
+  for (Integrator i : kAllIntegrators) out.emplace_back(integrator_name(i));
+  return out;
 }
 
 }  // namespace
@@ -136,6 +138,7 @@ void read_tissue(ScenePass& p, const Decl& d, std::size_t di) {
 
   // model and integrator names
   const std::string model_name = r.string("model", "naive");
+  s.models[d.name] = model_name;
   Scheme scheme = Scheme::kNaive;
   bool scheme_ok = false;
   if (model_name == "fem-linear" || model_name == "fem-corotational") {

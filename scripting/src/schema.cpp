@@ -33,7 +33,7 @@ std::vector<DeclSpec> make_specs() {
         {"bcc", "table", false, "3D body-centred cubic lattice builder"},
         {"origin", "vec3", false, "m, translation applied to the built mesh"},
         {"fixed", "string|table", false, "region name(s) or a box {min=, max=} of pinned nodes"},
-        {"integrator", "string", false, "time integrator (default \"symplectic-euler\")"},
+        {"integrator", "string", false, "time integrator: \"symplectic-euler\" (default), \"velocity-verlet\", \"implicit-euler\", \"projective\", \"forward-euler-wang\""},
         {"substeps", "integer", false, "integrator sub-steps per collision sub-step (default 1)"},
         {"gravity_scale", "number", false, "multiplies the scene gravity (default 1)"},
         {"color", "vec3", false, "display colour {r, g, b} in [0, 1] (default: chosen from the name)"},
@@ -86,7 +86,9 @@ std::vector<DeclSpec> make_specs() {
       {"sphere", false,
        {{"center", "vec3", true, "m"}, {"radius", "number", true, "m"}}},
       {"region", true,
-       {{"tissue", "string", false, "tissue whose nodes the region selects"},
+       {{"kind", "string", false, "\"plain\" (default), \"landmark\", \"danger\", \"defect\" or \"mpo\""},
+        {"label", "string", false, "display name (\"Cooper's ligament\"); default the name"},
+        {"tissue", "string", false, "tissue whose nodes the region selects"},
         {"box", "table", false, "axis-aligned box (see box)"},
         {"sphere", "table", false, "sphere (see sphere)"},
         {"nodes", "table", false, "explicit node numbers (1-based) of `tissue`"},
@@ -99,6 +101,12 @@ std::vector<DeclSpec> make_specs() {
         {"max_distance", "number", false, "m, pairing radius to the nearest node of `b` (default 0.005)"},
         {"stiffness", "number", false, "N/m per node pair"},
         {"damping", "number", false, "N*s/m per node pair"}}},
+      {"param", true,
+       {{"default", "string|number|boolean", true, "value when the host gives none; sets the type"},
+        {"choices", "table", false, "list of the allowed strings"},
+        {"min", "number", false, "smallest allowed number"},
+        {"max", "number", false, "largest allowed number"},
+        {"description", "string", false, "one line for `trocar inspect` and --help"}}},
       {"port", true, {{"position", "vec3", true, "m, fulcrum point in the body wall"}}},
       {"instrument", true,
        {{"kind", "string", false, "\"grasper\" (default), \"stapler\" or \"cautery\""},
@@ -262,7 +270,7 @@ const DeclSpec* find_spec(const std::string& kind) {
 }
 
 std::vector<std::string> declaration_functions() {
-  return {"scenario", "tissue",  "region",  "attachment", "port",      "instrument",
+  return {"scenario", "param",  "tissue",  "region",  "attachment", "port",      "instrument",
           "camera",   "effects", "step",    "scoring",    "trajectory"};
 }
 

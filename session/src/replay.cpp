@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "trocar/haptics/sample_device.h"
+#include "trocar/metrics/json.h"
 #include "trocar/metrics/replay.h"
 #include "trocar/metrics/store.h"
 
@@ -137,6 +138,24 @@ Result<ReplayResult> replay_session(Scenario& scenario, const ReplayOptions& opt
     ++out.compared;
     if (!c.match) ++out.mismatched;
     out.metrics.push_back(std::move(c));
+  }
+  return out;
+}
+
+Result<std::map<std::string, std::string>> stored_params(const std::string& db_path, std::int64_t session_id) {
+  auto store = metrics::Store::open(db_path.empty() ? metrics::Store::default_path() : db_path,
+                                    metrics::Store::Mode::ReadOnly);
+  if (!store.ok()) return store.error();
+  auto events = store->events(session_id);
+  if (!events.ok()) return events.error();
+  std::map<std::string, std::string> out;
+  for (const metrics::StoredEvent& e : *events) {
+    if (e.type != "param") continue;
+    auto v = metrics::json::parse(e.payload_json, "session " + std::to_string(session_id) + " param event");
+    if (!v.ok()) return v.error();
+    const std::string name = (*v)["name"].as_string();
+    if (name.empty()) return make_error(db_path, "session " + std::to_string(session_id) + ": a param event has no name");
+    out[name] = (*v)["value"].as_string();
   }
   return out;
 }

@@ -20,6 +20,7 @@
 #include "trocar/session/population.h"
 #include "trocar/session/stop.h"
 #include "trocar/metrics/evaluate.h"
+#include "trocar/metrics/json.h"
 #include "trocar/metrics/recorder.h"
 #include "trocar/metrics/scoring.h"
 
@@ -257,6 +258,15 @@ Result<SessionResult> run_session(Scenario& scenario, const SessionOptions& opti
     if (!rec.ok()) return make_error(res.db_path, "cannot record the session: " + rec.error().message());
     recorder = std::move(rec.value());
     res.session_id = recorder->session_id();
+    // the scene depends on its parameters: store the values used, so that replay rebuilds it
+    // (names <= 32 and values <= 64 bytes, checked by the loader: the payload fits)
+    for (const lua::ScenarioParam& p : scenario.params) {
+      metrics::json::Value payload = metrics::json::Value::object();
+      payload.set("name", p.name);
+      payload.set("value", p.value);
+      payload.set("given", p.given);
+      recorder->push_event(metrics::make_event(0.0, "param", payload.dump().c_str()));
+    }
   }
 
   ProcedureRunner runner(scenario, world, say);
@@ -320,7 +330,11 @@ Result<SessionResult> run_session(Scenario& scenario, const SessionOptions& opti
     haptics::DeviceStatus st = haptics::DeviceStatus::kOk;
     if (hap.threaded()) {
       if (!hap.running()) {
-        abort_reason = "device " + dev.name + " stopped answering (" + hap.end_message() + ")";
+        // say what is wrong: a device that answers with inf/NaN has not stopped answering
+        abort_reason = hap.ended_on_invalid_readings()
+                           ? "device " + dev.name + " sent a non-finite reading (inf or NaN position or jaw angle)"
+                           : "device " + dev.name + " stopped answering";
+        abort_reason += " (" + hap.end_message() + ")";
         break;
       }
       in = hap.input_at(t);

@@ -46,6 +46,10 @@ class SessionHaptics {
   /// False once the loop ended by itself (device lost).
   bool running() const { return loop_.running(); }
   std::string end_message() const { return loop_.report().message; }
+  /// true when the haptic thread ended because the device sent only non-finite readings
+  bool ended_on_invalid_readings() const {
+    return loop_.report().end_reason == haptics::LoopEnd::kDeviceInvalid;
+  }
   haptics::DeviceInput latest_input() const { return loop_.latest_input(); }
   /// The device state at simulated time `t` (s): the latest reading moved along its own velocity
   /// from the reading's loop time to `t` (first-order hold). Physics steps wake up with sleep

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <thread>
 
@@ -178,4 +179,42 @@ TEST_CASE("seqlock: readers never see a torn value", "[haptics][thread]") {
   Payload last;
   REQUIRE(lock.try_read(&last));
   CHECK(last.a[23] == 200000u);
+}
+
+namespace {
+// Answers every read, with a finite pose for the first 20 reads and inf after that.
+class InfAfterDevice final : public Device {
+ public:
+  const char* name() const override { return "inf-after"; }
+  DeviceLimits limits() const override { return {}; }
+  DeviceStatus read(double now, DeviceInput* out) override {
+    *out = DeviceInput{};
+    out->time = now;
+    if (++reads_ > 20) out->position.x = std::numeric_limits<double>::infinity();
+    return DeviceStatus::kOk;
+  }
+  DeviceStatus write(const DeviceOutput&) override { return DeviceStatus::kOk; }
+
+ private:
+  int reads_ = 0;
+};
+}  // namespace
+
+TEST_CASE("loop thread: a device that answers only with inf ends the loop as invalid, not lost",
+          "[haptics][thread]") {
+  InfAfterDevice dev;
+  HapticLoop loop;
+  HapticSettings s;
+  s.device_timeout = 0.02;  // s
+  LoopOptions o;
+  o.log = [](void*, const char*) {};
+  REQUIRE(loop.start(dev, s, o).ok());
+  // Liveness wait (not a timing assertion): the loop must end by itself.
+  for (int i = 0; i < 10000 && loop.running(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  REQUIRE(!loop.running());
+  loop.stop();
+  CHECK(loop.report().end_reason == LoopEnd::kDeviceInvalid);
+  CHECK(loop.report().counters.bad_input > 0);
+  CHECK(loop.report().message.find("non-finite") != std::string::npos);
+  CHECK(loop.report().message.find("stopped answering") == std::string::npos);
 }

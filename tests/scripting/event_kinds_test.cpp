@@ -261,7 +261,8 @@ step "b" { instruction = "completes", done = function() return true end }
       const std::set<std::string> got = words(json_string(seen_payload.at(k.name), "keys").c_str());
       CHECK(got == words(k.lua_fields));
     }
-    if (k.record && k.kind != EventKind::kScriptError) {  // script_error: the next test
+    // script_error: the next test; param: the session records it (tests/session/params_session_test.cpp)
+    if (k.record && k.kind != EventKind::kScriptError && k.kind != EventKind::kParam) {
       REQUIRE(recorded.count(k.record) == 1);
       std::set<std::string> want = words(k.json_fields);
       std::set<std::string> got = json_keys(recorded.at(k.record));

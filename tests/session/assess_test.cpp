@@ -90,9 +90,13 @@ TEST_CASE("assess: the shipped expert passes with the view, orientation and both
   CHECK(e.metrics.at("angular_path@grasper") > 0.2);
   CHECK(e.metrics.at("angular_path@grasper") < 2.0);
   // the tissue force and the force sent to the device are both stored: the device gets the handle
-  // force (the fulcrum's lever scales the tip force), so they differ
-  CHECK(e.metrics.at("force_peak@grasper") > 0.2);
-  CHECK(e.metrics.at("device_force_peak@grasper") > 0.1);
+  // force (the fulcrum's lever scales the tip force), so they differ. Since contact became a
+  // pressure over the real surface ([scale]), the expert no longer presses the wall: it folds the
+  // weightless flap over its hinge (flexion and hinge springs: about 8 mN), far below the 0.55 N
+  // the padded contact spheres gave. The bounds say "recorded, and only the fold", not "zero".
+  CHECK(e.metrics.at("force_peak@grasper") > 0.002);
+  CHECK(e.metrics.at("force_peak@grasper") < 0.2);
+  CHECK(e.metrics.at("device_force_peak@grasper") > 0.002);
   CHECK(e.metrics.at("device_force_peak@grasper") != Approx(e.metrics.at("force_peak@grasper")).epsilon(1e-3));
   // safety per tissue: well below the tear limit, the wall only touched
   CHECK(e.metrics.at("tissue_strain_peak.peritoneum") < 0.5);

@@ -153,6 +153,22 @@ TEST_CASE("robust 9: a device that sends inf is named as such, and inf never rea
   CHECK_FALSE(contains(all, "stopped answering"));
 }
 
+TEST_CASE("robust 9: in realtime mode (haptic thread) a device that sends inf is named as such too",
+          "[robust][session]") {
+  auto s = tutorial();
+  SessionOptions o = quiet("none");
+  o.realtime = true;  // the haptic thread reads the device; the session ends about 0.3 s in
+  o.make_device = [] { return std::make_unique<InfDevice>(); };
+  auto r = run_session(*s, o);
+  REQUIRE(r.ok());
+  CHECK(r->outcome == "aborted");
+  std::string all;
+  for (const auto& why : r->reasons) all += why + "\n";
+  INFO(all);
+  CHECK(contains(all, "non-finite"));
+  CHECK_FALSE(contains(all, "stopped answering"));
+}
+
 TEST_CASE("robust 7: --device \"\" is refused, not taken as no device", "[robust][session]") {
   const std::string exe = std::string(TROCAR_BINARY_DIR) + "/apps/trocar";
   if (!std::ifstream(exe)) {

@@ -37,6 +37,12 @@ enum class Integrator : std::uint8_t {
   kProjective = 4,
 };
 
+/// Every integrator, in declaration order (name lists and suggestions iterate this, so a new one
+/// cannot be forgotten there).
+inline constexpr Integrator kAllIntegrators[] = {
+    Integrator::kForwardEulerWang, Integrator::kSymplecticEuler, Integrator::kVelocityVerlet,
+    Integrator::kImplicitEuler, Integrator::kProjective};
+
 /// Stable, documented names: "forward-euler-wang", "symplectic-euler", "velocity-verlet",
 /// "implicit-euler", "projective".
 const char* integrator_name(Integrator integrator);

@@ -197,8 +197,23 @@ enum class RegionShape : std::uint8_t {
 
 /// A named region: landmark, target or danger zone. A box or sphere that names a tissue also gets
 /// that tissue's nodes inside it at rest as its node set (used by strain, exposure and node queries).
+/// What a region means in the scene, for procedures, scoring and viewers (the physics ignores it).
+enum class RegionKind : std::uint8_t {
+  kPlain = 0,  ///< a target, an edge, anything the procedure names
+  kLandmark,   ///< an anatomical landmark the trainee should identify (Cooper's ligament, ...)
+  kDanger,     ///< a danger zone: entering it is unsafe (triangle of doom, triangle of pain)
+  kDefect,     ///< the hernia defect
+  kMpo,        ///< the myopectineal orifice the mesh must cover
+};
+/// "plain", "landmark", "danger", "defect", "mpo".
+const char* region_kind_name(RegionKind kind);
+/// Parses a name given by region_kind_name(); returns false if unknown.
+bool parse_region_kind(const char* name, RegionKind* out);
+
 struct RegionDef {
   std::string name;                   // unique among regions; required
+  RegionKind kind = RegionKind::kPlain;
+  std::string label;                  // display name ("Cooper's ligament"); "" = the name
   std::string tissue;                 // required for kNodes; optional for kBox/kSphere
   RegionShape shape = RegionShape::kNodes;
   std::vector<std::int32_t> nodes;    // kNodes

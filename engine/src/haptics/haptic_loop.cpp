@@ -100,6 +100,9 @@ void HapticLoop::run() {
     const DeviceStatus rs = device_->read(now, &reading);
     model_.try_read(&model);  // on an overlapping write keep the previous model: never wait
     TickResult r = core.tick(now, rs, reading, model);
+    // the core counts a non-finite reading as no fresh reading; if it ends the session on one, the
+    // device is answering with garbage, not silent (a different fault for the user to fix)
+    const bool ended_on_bad_input = r.end_session && (r.flags & kTickBadInput) != 0u;
     if (device_->write(r.output) == DeviceStatus::kFailed) {
       r.flags |= kTickDeviceLost;
       r.end_session = true;
@@ -123,7 +126,7 @@ void HapticLoop::run() {
 
     if (r.end_session) {
       device_failed = true;
-      report_.end_reason = LoopEnd::kDeviceLost;
+      report_.end_reason = ended_on_bad_input ? LoopEnd::kDeviceInvalid : LoopEnd::kDeviceLost;
       report_.ended_at = now;
       break;
     }
@@ -139,13 +142,24 @@ void HapticLoop::run() {
   }
   report_.counters = core.counters();
   std::snprintf(msg, sizeof(msg), "haptic loop: %s after %llu ticks (%llu missed deadlines)%s",
-                device_failed ? "device stopped answering; session ended" : "stopped",
+                device_failed ? loop_end_text(report_.end_reason) : "stopped",
                 static_cast<unsigned long long>(report_.ticks),
                 static_cast<unsigned long long>(report_.missed),
                 report_.realtime ? "" : " at normal priority");
   report_.message = msg;  // the one allocation, after the loop
   if (device_failed) emit(options_, msg);
   running_.store(false, std::memory_order_release);
+}
+
+const char* loop_end_text(LoopEnd end) {
+  switch (end) {
+    case LoopEnd::kRunning: return "running";
+    case LoopEnd::kStopped: return "stopped";
+    case LoopEnd::kDeviceLost: return "device stopped answering; session ended";
+    case LoopEnd::kDeviceInvalid:
+      return "device sent only non-finite readings (inf or NaN pose or jaw angle); session ended";
+  }
+  return "unknown";
 }
 
 }  // namespace trocar::haptics

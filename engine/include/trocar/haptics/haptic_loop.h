@@ -53,7 +53,13 @@ enum class LoopEnd : std::uint8_t {
   kRunning = 0,
   kStopped = 1,      ///< stop() was called
   kDeviceLost = 2,   ///< the device failed or stayed silent past device_timeout
+  /// the device kept answering, but only with non-finite (inf/NaN) readings past device_timeout:
+  /// it did not stop answering, its readings are wrong (a different fault for the user to fix)
+  kDeviceInvalid = 3,
 };
+
+/// A one-line description of an end reason ("device stopped answering", ...).
+const char* loop_end_text(LoopEnd end);
 
 struct LoopReport {
   LoopEnd end_reason = LoopEnd::kRunning;

@@ -21,6 +21,8 @@ enum class EventKind : int {
   kContactBegin = 0, kContactEnd, kGrasp, kRelease, kGraspMissed, kTear, kForceOverThreshold, kTissueGuard,
   // procedure events
   kStepStart, kStepComplete, kStepEnd, kStepFailed, kHint, kScriptError, kTick, kFinish,
+  // session events
+  kParam,
   kCount
 };
 
@@ -67,6 +69,8 @@ inline constexpr EventKindInfo kEventKinds[] = {
      "a script error ended the procedure"},
     {EventKind::kTick, "tick", "on_tick", nullptr, "time", "", "after every physics step"},
     {EventKind::kFinish, "finish", "on_finish", nullptr, "time", "", "the procedure ended"},
+    {EventKind::kParam, "param", nullptr, "param", "", "name value given",
+     "a scenario parameter's value the session ran with (t = 0; given: chosen by the host)"},
 };
 
 inline constexpr std::size_t kEventKindCount = static_cast<std::size_t>(EventKind::kCount);

@@ -14,6 +14,7 @@
 // ProcedureRunner (procedure.h) calls them between physics steps, on the script thread only.
 #pragma once
 
+#include <cmath>
 #include <map>
 #include <memory>
 #include <string>
@@ -149,6 +150,24 @@ struct EffectDecl {
   std::map<std::string, double> settings;
 };
 
+/// A scenario parameter: `local defect = param "defect" { default = "indirect", choices = {...} }`
+/// in the file; its value comes from LoadOptions::params (`--param defect=direct`) or the default.
+struct ScenarioParam {
+  std::string name;
+  std::string type;           // "string", "number" or "boolean" (the default's type)
+  std::string value;          // the value the scene was built with, as text ("direct", "0.5", "true")
+  std::string default_value;  // as text
+  std::vector<std::string> choices;  // strings only; empty = any value of the type
+  double min = -HUGE_VAL, max = HUGE_VAL;  // numbers only
+  std::string description;
+  bool given = false;         // true: the host chose the value
+  SourceLine where;           // the declaration
+};
+
+/// Splits a host's "NAME=VALUE" (`--param`); returns "" or what is wrong with it (name of letters,
+/// digits and '_', at most 32 bytes; value at most 64 bytes, no control characters).
+std::string parse_param_assignment(const std::string& text, std::string* name, std::string* value);
+
 struct ScenarioInfo {
   std::string name, title, version = "1", description;
   double dt = 1e-3;               // s, physics step
@@ -172,7 +191,9 @@ class Scenario {
   ScoringDef scoring;
   std::vector<TrajectoryDef> trajectories;
   std::vector<std::string> ports;   // declared port names (informational)
+  std::vector<ScenarioParam> params;  // in declaration order, with the values used
   std::map<std::string, Material> materials;  // the materials the scene used, by tissue name
+  std::map<std::string, std::string> models;  // the parameterization scheme ("wang-ch7"), by tissue name
 
   /// The state that holds the conditions and handlers.
   Sandbox& sandbox() { return *sandbox_; }
@@ -189,6 +210,9 @@ struct LoadOptions {
   /// false: check declarations only (no mesh building or parameterization); `trocar check` builds
   /// them too, because a mesh a parameterization rejects is a content error as well.
   bool build_models = true;
+  /// Values for the scenario's `param` declarations, by name, as text (converted to the declared
+  /// type and checked against it). A name the scenario does not declare is a problem.
+  std::map<std::string, std::string> params;
 };
 
 /// Loads, checks and builds a scenario. On failure returns every problem found, in file order.

@@ -14,6 +14,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -53,5 +54,9 @@ struct ReplayResult {
 /// Errors: the database or session cannot be read, the session belongs to another scenario, it
 /// has no samples for the instrument, or this build has no metrics library.
 Result<ReplayResult> replay_session(lua::Scenario& scenario, const ReplayOptions& options);
+
+/// The scenario parameters a stored session ran with (its `param` events), for
+/// lua::LoadOptions::params: replaying a session must rebuild the scene it ran in.
+Result<std::map<std::string, std::string>> stored_params(const std::string& db_path, std::int64_t session_id);
 
 }  // namespace trocar::session
