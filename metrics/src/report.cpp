@@ -1,4 +1,4 @@
-// Report models (JSON) for a session, a trainee and the cohort, and their text and CSV renderings.
+// Report models (JSON) for a session, a trainee and the cohort; every format is rendered from them.
 #include "trocar/metrics/report.h"
 
 #include <algorithm>
@@ -9,6 +9,7 @@
 
 #include "report_internal.h"
 #include "trocar/metrics/metrics.h"
+#include "trocar/metrics/scoring.h"
 
 namespace trocar::metrics {
 
@@ -100,6 +101,9 @@ Result<Value> session_model(Store& store, std::int64_t id) {
   }
   m.set("steps", sv);
 
+  ScoringRules rules;
+  if (auto js = json::parse(info->scoring_rules_json, "scoring rules"))
+    if (auto r = rules_from_json(*js)) rules = std::move(*r);
   auto metrics = store.metrics(id);
   if (!metrics) return metrics.error();
   Value mv = Value::array();
@@ -114,7 +118,7 @@ Result<Value> session_model(Store& store, std::int64_t id) {
     o.set("unit", x.unit);
     o.set("source", x.source);
     // the benchmark of this metric, from the rules the session was scored with
-    Value bench, tol, weight, dir, score;
+    Value bench, tol, weight, dir, score, spread, z, z_band, expert;
     for (const auto& r : rules_by_metric.items()) {
       if (r["metric"].as_string() == x.name && static_cast<int>(r["instrument"].as_number(-1)) == x.instrument) {
         bench = r["benchmark"];
@@ -122,6 +126,13 @@ Result<Value> session_model(Store& store, std::int64_t id) {
         weight = r["weight"];
         dir = r["direction"];
         score = r["score"];
+        spread = r["spread"];
+        z = r["z"];
+        // at expert level: the rule scores 100 (within the expert band, or at or better than an
+        // absolute benchmark) and the value is within its limit
+        expert = Value(r["score"].as_number(0) >= 100.0 - 1e-9 && !r["over_limit"].as_bool(false));
+        for (const auto& rule : rules.metrics)
+          if (rule.metric == x.name && rule.instrument == x.instrument && rule.spread > 0) z_band = rule.z_band;
       }
     }
     o.set("benchmark", bench);
@@ -129,6 +140,10 @@ Result<Value> session_model(Store& store, std::int64_t id) {
     o.set("weight", weight);
     o.set("direction", dir);
     o.set("score", score);
+    o.set("spread", spread);
+    o.set("z_band", z_band);
+    o.set("z", z);
+    o.set("expert_level", expert);
     mv.push(o);
   }
   m.set("metrics", mv);
@@ -145,6 +160,10 @@ Result<Value> session_model(Store& store, std::int64_t id) {
     ev.push(o);
   }
   m.set("events", ev);
+
+  auto samples = store.samples(id);
+  if (!samples) return samples.error();
+  m.set("path", detail::path_model(*info, *samples));
   return m;
 }
 
@@ -187,6 +206,7 @@ Result<Value> trainee_model(Store& store, const std::string& trainee) {
     c.set("first_score", opt(first));
     c.set("last_score", opt(last));
     c.set("best_score", opt(best));
+    if (auto r = detail::add_progress(store, ss, c); !r) return r.error();
     curves.push(c);
   }
   m.set("learning_curves", curves);
@@ -196,6 +216,7 @@ Result<Value> trainee_model(Store& store, const std::string& trainee) {
 Result<Value> cohort_model(Store& store) {
   auto sessions = store.sessions();
   if (!sessions) return sessions.error();
+  if (sessions->empty()) return make_error(store.path(), "no sessions in this database yet (run a session first)");
   Value m = Value::object();
   m.set("report", "cohort");
   m.set("format_version", 1);
@@ -206,6 +227,7 @@ Result<Value> cohort_model(Store& store) {
     Value sc = Value::object();
     sc.set("scenario", scenario);
     Value rows = Value::array();
+    Value pass;  // the pass mark of the scenario (from the first trainee's benchmarks)
     for (const auto& [trainee, ss] : trainees) {
       int completed = 0, passed = 0, scored = 0;
       double sum = 0;
@@ -232,133 +254,31 @@ Result<Value> cohort_model(Store& store) {
       r.set("last_score", opt(last));
       r.set("mean_score", scored ? Value(sum / scored) : Value());
       r.set("best_time_s", opt(best_time));
+      Value progress = Value::object();
+      if (auto ok = detail::add_progress(store, ss, progress); !ok) return ok.error();
+      const Value& prof = progress["proficiency"];
+      r.set("attempts", progress["attempts"]);
+      r.set("attempts_to_proficiency", prof["attempts_to_proficiency"]);
+      r.set("proficiency", prof["status"]);
+      Value scores = Value::array();
+      for (const auto& a : progress["attempt_list"].items())
+        if (a["score"].is_number()) {
+          Value p = Value::object();
+          p.set("attempt", a["attempt"]);
+          p.set("session", a["session"]);
+          p.set("score", a["score"]);
+          scores.push(p);
+        }
+      r.set("scores", scores);
+      if (pass.is_null()) pass = progress["pass_score"];
       rows.push(r);
     }
     sc.set("trainees", rows);
+    sc.set("pass_score", pass);
     scenarios.push(sc);
   }
   m.set("scenarios", scenarios);
   return m;
-}
-
-std::string num(const Value& v, int decimals = 3) {
-  if (!v.is_number()) return "-";
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v.as_number());
-  return buf;
-}
-
-std::string pad(const std::string& s, std::size_t w) { return s.size() >= w ? s + " " : s + std::string(w - s.size(), ' '); }
-
-std::string text_report(const Value& m) {
-  std::string o;
-  const std::string kind = m["report"].as_string();
-  if (kind == "session") {
-    const Value& s = m["session"];
-    o += "Session " + num(s["id"], 0) + ": " + s["trainee"].as_string() + " / " + s["scenario"].as_string() + " " +
-         s["scenario_version"].as_string() + "\n";
-    o += "  started   " + s["start_utc"].as_string() + ", duration " + num(s["duration_s"], 1) + " s, device " +
-         s["device"].as_string() + ", engine " + s["engine_version"].as_string() + "\n";
-    o += "  outcome   " + s["outcome"].as_string();
-    if (!s["abort_reason"].as_string().empty()) o += " (" + s["abort_reason"].as_string() + ")";
-    o += "\n";
-    const Value& sc = m["score"];
-    if (sc.is_object()) {
-      o += "  score     " + num(sc["score"], 1) + " / 100, " + (sc["passed"].as_bool() ? "PASS" : "FAIL");
-      if (sc["critical_failure"].as_bool()) o += " (critical error: " + sc["critical_reason"].as_string() + ")";
-      if (sc["fls_raw"].is_number()) o += "; FLS-style " + num(sc["fls_raw"], 1) + " s (" + num(sc["fls_normalized"], 1) + ")";
-      o += "\n";
-    } else {
-      o += "  score     not scored\n";
-    }
-    if (!m["steps"].items().empty()) {
-      o += "\nSteps\n";
-      for (const auto& st : m["steps"].items())
-        o += "  " + pad(st["name"].as_string(), 32) + pad(num(st["duration_s"], 1) + " s", 12) +
-             (st["completed"].as_bool() ? "done" : "not completed") + "\n";
-    }
-    o += "\nMetrics                                         value        unit    benchmark  score\n";
-    for (const auto& x : m["metrics"].items()) {
-      o += "  " + pad(x["name"].as_string() + " [" + x["instrument_name"].as_string() + "]", 46) + pad(num(x["value"], 4), 13) +
-           pad(x["unit"].as_string(), 8) + pad(num(x["benchmark"], 3), 11) + num(x["score"], 0) + "\n";
-    }
-    o += "\nEvents (" + std::to_string(m["events"].items().size()) + ")\n";
-    for (const auto& e : m["events"].items())
-      o += "  " + pad(num(e["t"], 3) + " s", 12) + pad(e["type"].as_string(), 24) + e["payload"].dump() + "\n";
-  } else if (kind == "trainee") {
-    o += "Trainee " + m["trainee"].as_string() + ": " + std::to_string(m["sessions"].items().size()) + " sessions\n\n";
-    o += "  id     started               scenario              outcome    duration  score\n";
-    for (const auto& s : m["sessions"].items())
-      o += "  " + pad(num(s["id"], 0), 7) + pad(s["start_utc"].as_string(), 22) + pad(s["scenario"].as_string(), 22) +
-           pad(s["outcome"].as_string(), 11) + pad(num(s["duration_s"], 1) + " s", 10) + num(s["score"], 1) + "\n";
-    o += "\nLearning curves\n";
-    for (const auto& c : m["learning_curves"].items()) {
-      o += "  " + pad(c["scenario"].as_string(), 22) + "first " + num(c["first_score"], 1) + ", last " +
-           num(c["last_score"], 1) + ", best " + num(c["best_score"], 1) + ":";
-      for (const auto& p : c["points"].items()) {
-        o += ' ';
-        o += num(p["score"], 0);
-      }
-      o += "\n";
-    }
-  } else {
-    o += "Cohort\n";
-    for (const auto& sc : m["scenarios"].items()) {
-      o += "\n" + sc["scenario"].as_string() + "\n";
-      o += "  trainee               sessions completed passed  best   last   mean   best time\n";
-      for (const auto& r : sc["trainees"].items())
-        o += "  " + pad(r["trainee"].as_string(), 22) + pad(num(r["sessions"], 0), 9) + pad(num(r["completed"], 0), 10) +
-             pad(num(r["passed"], 0), 7) + pad(num(r["best_score"], 1), 7) + pad(num(r["last_score"], 1), 7) +
-             pad(num(r["mean_score"], 1), 7) + num(r["best_time_s"], 1) + " s\n";
-    }
-  }
-  return o;
-}
-
-std::string csv_field(const Value& v) {
-  std::string s = v.is_string() ? v.as_string() : v.is_null() ? "" : v.dump();
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) {
-    if (c == '"') q += '"';
-    q += c;
-  }
-  return q + "\"";
-}
-
-std::string csv_report(const Value& m) {
-  std::string o;
-  auto row = [&](std::initializer_list<Value> fields) {
-    bool first = true;
-    for (const auto& f : fields) {
-      if (!first) o += ',';
-      o += csv_field(f);
-      first = false;
-    }
-    o += '\n';
-  };
-  const std::string kind = m["report"].as_string();
-  if (kind == "session") {
-    const std::string id = num(m["session"]["id"], 0);
-    row({"session", "kind", "name", "instrument", "value", "unit", "benchmark", "tolerance", "weight", "score"});
-    for (const auto& st : m["steps"].items())
-      row({id, "step", st["name"], Value(), st["duration_s"], "s", Value(), Value(), Value(), Value()});
-    for (const auto& x : m["metrics"].items())
-      row({id, "metric", x["name"], x["instrument_name"], x["value"], x["unit"], x["benchmark"], x["tolerance"], x["weight"], x["score"]});
-    if (m["score"].is_object())
-      row({id, "score", "total", Value(), m["score"]["score"], "0-100", Value(), Value(), Value(), m["score"]["score"]});
-  } else if (kind == "trainee") {
-    row({"trainee", "session", "start_utc", "scenario", "outcome", "duration_s", "score", "passed"});
-    for (const auto& s : m["sessions"].items())
-      row({m["trainee"], s["id"], s["start_utc"], s["scenario"], s["outcome"], s["duration_s"], s["score"], s["passed"]});
-  } else {
-    row({"scenario", "trainee", "sessions", "completed", "passed", "best_score", "last_score", "mean_score", "best_time_s"});
-    for (const auto& sc : m["scenarios"].items())
-      for (const auto& r : sc["trainees"].items())
-        row({sc["scenario"], r["trainee"], r["sessions"], r["completed"], r["passed"], r["best_score"], r["last_score"],
-             r["mean_score"], r["best_time_s"]});
-  }
-  return o;
 }
 
 }  // namespace
@@ -374,11 +294,11 @@ Result<std::string> make_report(Store& store, const ReportRequest& request) {
   if (!m) return m.error();
   switch (request.format) {
     case ReportFormat::Json: return m->dump(2) + "\n";
-    case ReportFormat::Csv: return csv_report(*m);
-    case ReportFormat::Html: return detail::html_report(store, *m);
+    case ReportFormat::Csv: return detail::csv_report(*m);
+    case ReportFormat::Html: return detail::html_report(store, *m, request);
     case ReportFormat::Text: break;
   }
-  return text_report(*m);
+  return detail::text_report(*m);
 }
 
 }  // namespace trocar::metrics

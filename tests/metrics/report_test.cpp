@@ -11,6 +11,7 @@
 #include <regex>
 
 #include "session_fixture.h"
+#include "svg_dom.h"
 #include "temp_dir.h"
 #include "trocar/metrics/report.h"
 
@@ -103,7 +104,7 @@ TEST_CASE("session report: outcome, score, steps, metrics against benchmarks, ev
   req.format = ReportFormat::Csv;
   auto csv = make_report(*store, req);
   REQUIRE(csv.ok());
-  CHECK(csv->rfind("session,kind,name,instrument,value,unit,benchmark,tolerance,weight,score\n", 0) == 0);
+  CHECK(csv->rfind("session,kind,name,instrument,value,unit,benchmark,tolerance,weight,score,spread,z,expert_level\n", 0) == 0);
   CHECK(contains(*csv, ",step,dissect,"));
   CHECK(contains(*csv, ",metric,force_peak,all,"));
 
@@ -172,9 +173,9 @@ TEST_CASE("HTML reports render in headless Chromium with their SVG plots", "[rep
     CHECK_FALSE(contains(*page, "http://www.w3.org/1999"));
     CHECK_FALSE(contains(*page, "src=\"http"));
   }
-  CHECK(count(session_html, "<svg") == 4);  // x-y path, x-z path, speed, force
+  CHECK(count(session_html, "<svg") == 5);  // paths from above, the front and the side, speed, force
   CHECK(contains(session_html, "class=\"threshold\""));
-  CHECK(count(trainee_html, "<svg") == 1);  // score history
+  CHECK(count(trainee_html, "<svg") == 5);  // total score and the four scored metrics
 
   if (std::system("command -v chromium > /dev/null 2>&1") != 0) {
     WARN("SKIP: chromium is not installed; the HTML report was not rendered in a browser");
@@ -186,11 +187,11 @@ TEST_CASE("HTML reports render in headless Chromium with their SVG plots", "[rep
     bool screenshot;
   };
   // each Chromium start costs several seconds on a loaded machine: the session page (the one with
-  // four plots) is rendered to a PNG as well, the trainee page only to its DOM; the cohort page
+  // the tool paths) is rendered to a PNG as well, the trainee page only to its DOM; the cohort page
   // uses the same renderer and is checked as text above
-  CHECK(count(cohort_html, "<svg") == 1);
-  const std::vector<Page> pages = {{"session", session_html, "Trocar session", 4, true},
-                                   {"trainee", trainee_html, "Trocar trainee alice", 1, false}};
+  CHECK(count(cohort_html, "<svg") == 2);  // scores per trainee, attempts to proficiency
+  const std::vector<Page> pages = {{"session", session_html, "Trocar session", 5, true},
+                                   {"trainee", trainee_html, "Trocar trainee alice", 5, false}};
   for (const auto& p : pages) {
     const std::string file = c.dir.file(p.name + ".html");
     std::ofstream(file) << p.html;
@@ -207,6 +208,26 @@ TEST_CASE("HTML reports render in headless Chromium with their SVG plots", "[rep
     CHECK(count(dom, "<svg") == p.svgs);
     CHECK(count(dom, "<polyline") >= p.svgs);
     CHECK_FALSE(contains(slurp(c.dir.file(p.name + ".err")), "Uncaught"));
+    // every plot as the browser holds it: labelled axes, and each path view's line fills a sensible
+    // part of its frame (the old views drew a 10 cm path as a sliver in a +-0.5 m box)
+    CHECK(count(dom, "class=\"x-label\"") == p.svgs);
+    CHECK(count(dom, "class=\"y-label\"") == p.svgs);
+    for (const std::string& view : trocar::test::svg_elements(dom, "plot path")) {
+      const auto frame = trocar::test::frame_box(view), line = trocar::test::series_box(view);
+      REQUIRE_FALSE(line.empty());
+      CHECK(line.x0 >= frame.x0 - 0.5);
+      CHECK(line.x1 <= frame.x1 + 0.5);
+      CHECK(line.y0 >= frame.y0 - 0.5);
+      CHECK(line.y1 <= frame.y1 + 0.5);
+      CHECK(std::max(line.width() / frame.width(), line.height() / frame.height()) > 0.6);
+      CHECK(contains(view, "class=\"scale-bar\""));
+    }
+    if (p.name == "session") CHECK(trocar::test::svg_elements(dom, "plot path").size() == 3);
+    if (p.name == "trainee") {
+      CHECK(contains(dom, "Attempts to proficiency"));
+      CHECK(count(dom, "class=\"band\"") == 0);  // the fixture's benchmarks are absolute: no expert band
+      CHECK(contains(dom, "class=\"zscores\""));
+    }
     if (!p.screenshot) continue;
     const std::string png = c.dir.file(p.name + ".png");
     std::string ignored;
