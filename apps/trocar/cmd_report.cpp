@@ -7,6 +7,7 @@
 
 #include "args.h"
 #include "command.h"
+#include "report_stills.h"
 #include "trocar/text_escape.h"
 
 #include "trocar/metrics/report.h"
@@ -21,10 +22,17 @@ ReportValidityFn& report_validity() {
   return fn;
 }
 
+/// Set by report_stills.cpp in builds with the viewer; null otherwise.
+ReportStillsFn& report_stills() {
+  static ReportStillsFn fn = nullptr;
+  return fn;
+}
+
 namespace {
 
 constexpr const char* kUsage =
     "usage: trocar report [--db FILE] [--trainee NAME] [--session ID] [--format text|json|csv|html] [--out FILE]\n"
+    "                     [--scene SCENARIO.lua] [--data DIR] [--no-scene]\n"
     "       trocar report --validity SCENARIO.lua [--per-group N] [--seed S] [--attempts K] [--threads T]\n"
     "                     [--format text|json|csv] [--out FILE] [--data DIR]\n"
     "\n"
@@ -32,11 +40,17 @@ constexpr const char* kUsage =
     "                 metric and for the total, group means and spreads, effect size, AUC, overlap and\n"
     "                 test-retest reliability (default 20 per group, 2 attempts; exit 1 when expert and\n"
     "                 novice totals overlap or intermediates do not fall between)\n"
-    "  --session ID   one session: outcome, score, step times, metrics against benchmarks, events\n"
-    "  --trainee NAME one trainee: every session with its score over time (learning curve)\n"
+    "  --session ID   one session: outcome, score, step times, tool path (over the scene in html),\n"
+    "                 metrics against benchmarks with z-scores, events\n"
+    "  --trainee NAME one trainee: learning curves (total and per metric, with the expert band and the\n"
+    "                 proficiency level), z-scores per attempt, attempts to proficiency\n"
     "                 (neither: the cohort, trainees side by side per scenario)\n"
     "  --format F     text (default), json (keys: docs/metrics.md), csv, html (self-contained, SVG plots)\n"
     "  --out FILE     write the report to FILE instead of standard output\n"
+    "  --scene FILE   html session page: the scenario to render under the path (default: the file named\n"
+    "                 after the session's scenario under DATA/scenarios); needs an X display (xvfb-run -a)\n"
+    "  --data DIR     folder holding assets/ and scenarios/ (default: found upwards, or $TROCAR_DATA_DIR)\n"
+    "  --no-scene     html session page without the rendered scene (the path on plain axes only)\n"
     "  --db FILE      session database (default: $TROCAR_DB, else $XDG_DATA_HOME/trocar/sessions.db,\n"
     "                 else ~/.local/share/trocar/sessions.db)";
 
@@ -49,7 +63,7 @@ int run_report(const std::vector<std::string>& argv) {
       }
       return report_validity()(argv);
     }
-  Args args("report", {}, {"--db", "--trainee", "--session", "--format", "--out"});
+  Args args("report", {"--no-scene"}, {"--db", "--trainee", "--session", "--format", "--out", "--scene", "--data"});
   if (!args.parse(argv)) return usage_error("report", args.error());
   if (args.help()) {
     std::printf("%s\n", kUsage);
@@ -68,6 +82,14 @@ int run_report(const std::vector<std::string>& argv) {
     req.session = id;
   }
   if (auto t = args.get("--trainee")) req.trainee = *t;
+  if (req.session && req.format == ReportFormat::Html) {
+    if (args.has("--no-scene"))
+      req.no_stills_reason = "--no-scene";
+    else if (!report_stills())
+      req.no_stills_reason = "this build has no viewer";
+    else
+      req.stills = report_stills()(args.get_or("--scene", ""), args.get_or("--data", ""));
+  }
 
   const std::string path = args.get_or("--db", Store::default_path());
   std::error_code ec;

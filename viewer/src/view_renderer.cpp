@@ -8,6 +8,7 @@
 #include <vtkImageData.h>
 #include <vtkLight.h>
 #include <vtkLineSource.h>
+#include <vtkMatrix4x4.h>
 #include <vtkNew.h>
 #include <vtkPNGReader.h>
 #include <vtkPNGWriter.h>
@@ -363,6 +364,20 @@ void SceneRenderer::Impl::update_regions(const RenderSnapshot& s) {
 
 void SceneRenderer::Impl::update_camera(const RenderSnapshot& s) {
   vtkCamera* cam = renderer->GetActiveCamera();
+  if (opt.ortho) {
+    // a parallel view from 1 m back along the view direction; the clipping range holds the scene
+    const OrthoView& o = *opt.ortho;
+    const double len = norm(o.view_direction);
+    const Vec3 pos = o.centre - (len > 0 ? o.view_direction / len : Vec3{0.0, 0.0, -1.0});
+    cam->ParallelProjectionOn();
+    cam->SetPosition(pos.x, pos.y, pos.z);
+    cam->SetFocalPoint(o.centre.x, o.centre.y, o.centre.z);
+    cam->SetViewUp(o.up.x, o.up.y, o.up.z);
+    cam->SetParallelScale(0.5 * o.height);
+    cam->SetClippingRange(0.01, 3.0);  // m
+    return;
+  }
+  cam->ParallelProjectionOff();
   Vec3 pos{0.0, 0.0, 0.3}, dir{0.0, 0.0, -1.0}, up{1.0, 0.0, 0.0};
   double fov = 1.2217;
   if (s.camera.present) {
@@ -480,6 +495,39 @@ Result<void> SceneRenderer::write_png(const std::string& path) {
   writer->Write();
   if (writer->GetErrorCode() != 0) return make_error(path, "cannot write the PNG file");
   return {};
+}
+
+Result<std::string> SceneRenderer::png_bytes() {
+  Impl& m = *impl_;
+  vtkNew<vtkWindowToImageFilter> grab;
+  grab->SetInput(m.window);
+  grab->SetInputBufferTypeToRGB();
+  grab->ReadFrontBufferOff();
+  vtkNew<vtkPNGWriter> writer;
+  writer->WriteToMemoryOn();
+  writer->SetInputConnection(grab->GetOutputPort());
+  writer->Write();
+  vtkUnsignedCharArray* bytes = writer->GetResult();
+  if (writer->GetErrorCode() != 0 || !bytes || bytes->GetNumberOfTuples() == 0)
+    return make_error("png", "cannot encode the rendered image as PNG");
+  return std::string(reinterpret_cast<const char*>(bytes->GetPointer(0)),
+                     static_cast<std::size_t>(bytes->GetNumberOfTuples() * bytes->GetNumberOfComponents()));
+}
+
+std::array<double, 12> SceneRenderer::world_to_pixel_matrix() {
+  Impl& m = *impl_;
+  const int* size = m.window->GetSize();
+  const double w = size[0], h = size[1];
+  // world -> normalised view coordinates [-1, 1]^2 (VTK's composite projection for this aspect)
+  vtkMatrix4x4* p = m.renderer->GetActiveCamera()->GetCompositeProjectionTransformMatrix(w / h, -1, 1);
+  std::array<double, 12> out{};
+  for (int c = 0; c < 4; ++c) {
+    const double r0 = p->GetElement(0, c), r1 = p->GetElement(1, c), r3 = p->GetElement(3, c);
+    out[static_cast<std::size_t>(c)] = 0.5 * w * (r0 + r3);      // u = w/2 (x_ndc + 1)
+    out[static_cast<std::size_t>(4 + c)] = 0.5 * h * (r3 - r1);  // v = h/2 (1 - y_ndc): y from the top
+    out[static_cast<std::size_t>(8 + c)] = r3;
+  }
+  return out;
 }
 
 bool SceneRenderer::world_to_pixel(const Vec3& p, double* x, double* y) {

@@ -13,8 +13,10 @@
 // one thread (the one that created it).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,6 +24,16 @@
 #include "trocar/viewer/view_frame.h"
 
 namespace trocar::viewer {
+
+/// A virtual orthographic (parallel) camera instead of the scope, e.g. the workspace seen from
+/// above for the report's path view: looking along `view_direction` at `centre`, `height` m of
+/// the world across the image height (the width follows the image's aspect). Units: m.
+struct OrthoView {
+  Vec3 centre{0.0, 0.0, 0.0};
+  Vec3 view_direction{0.0, 0.0, -1.0};
+  Vec3 up{0.0, 1.0, 0.0};
+  double height = 0.1;
+};
 
 struct ViewOptions {
   int width = 960, height = 720;      // pixels
@@ -31,6 +43,7 @@ struct ViewOptions {
   double strain_full_red = 0.4;       // strain that shows fully red
   std::vector<std::string> regions;   // names of regions to draw; "all" = every region
   bool hud = true;
+  std::optional<OrthoView> ortho;     // set: draw from this camera, not the scope
 };
 
 /// An RGB image, rows from top to bottom.
@@ -67,6 +80,12 @@ class SceneRenderer {
   Image capture();
   /// Writes the last rendered image as PNG.
   Result<void> write_png(const std::string& path);
+  /// The last rendered image as the bytes of a PNG file (for embedding, e.g. in a report).
+  Result<std::string> png_bytes();
+  /// The current camera's projection to pixels as a row-major 3x4 matrix M: [u, v, w] = M [p, 1],
+  /// pixel = (u / w, v / w), x from the left and y from the top of the image, edges at 0 and
+  /// width / height. Orthographic cameras give a last row (0, 0, 0, 1).
+  std::array<double, 12> world_to_pixel_matrix();
   /// Pixel (x from the left, y from the top) a world point projects to with the current camera;
   /// false if it is behind the camera or outside the image.
   bool world_to_pixel(const Vec3& p, double* x, double* y);
