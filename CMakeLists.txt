@@ -23,7 +23,7 @@ endif()
 # package; configure fails with the name of the option to turn off when the package is missing.
 option(TROCAR_WITH_LUA "Scripting (Lua 5.4 scenarios) and, with SQLite, the session layer" ON)
 option(TROCAR_WITH_SQLITE "The metrics store (SQLite) and, with Lua, the session layer" ON)
-option(TROCAR_WITH_VTK "The viewer (VTK 9): snapshot, run --view, benchmark plots" ON)
+option(TROCAR_WITH_VTK "The viewer (VTK 9): snapshot, run --view, benchmark plots, asset pipeline" ON)
 option(TROCAR_WITH_ASSIMP "Surface mesh import (OBJ, STL, PLY, glTF) through assimp" ON)
 option(TROCAR_BUILD_TESTS "Build the Catch2 test suites" ON)
 option(TROCAR_BUILD_APPS "Build the trocar command and the benchmarks" ON)
@@ -37,6 +37,7 @@ include(cmake/TrocarDeps.cmake)   # every find_package, by option
 add_subdirectory(engine)          # trocar_engine, trocar_param, trocar_fem, trocar_mesh
 if(TROCAR_WITH_VTK)
   add_subdirectory(viewer)        # trocar_viewer
+  add_subdirectory(tools/assets)  # trocar_assets (the anatomy asset pipeline)
 endif()
 if(TROCAR_WITH_LUA)
   add_subdirectory(scripting)     # trocar_scripting

@@ -55,7 +55,9 @@ if(TROCAR_WITH_VTK)
   set(TROCAR_VTK_COMPONENTS
     ChartsCore CommonCore CommonDataModel IOImage InteractionStyle RenderingContext2D
     RenderingContextOpenGL2 RenderingCore RenderingFreeType RenderingOpenGL2 ViewsContext2D
-    FiltersCore FiltersSources RenderingUI)
+    FiltersCore FiltersSources RenderingUI
+    # the anatomy asset pipeline (tools/assets): flying edges, texture maps, .vti
+    FiltersGeneral FiltersTexture IOCore IOXML)
   find_package(VTK QUIET COMPONENTS ${TROCAR_VTK_COMPONENTS})
   trocar_require(TROCAR_WITH_VTK "VTK 9 (libvtk9-dev)" VTK_FOUND)
   set(TROCAR_VTK_LIBRARIES ${VTK_LIBRARIES})
