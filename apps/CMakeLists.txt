@@ -3,7 +3,7 @@
 # A subcommand is compiled only when this build has the layer it needs; `trocar --help` lists
 # what the build holds (no command is present only to say it is missing).
 set(_dir ${CMAKE_CURRENT_SOURCE_DIR}/trocar)
-set(_sources main.cpp args.cpp cmd_demo.cpp cmd_bench.cpp cmd_validate.cpp cmd_stress.cpp)
+set(_sources main.cpp args.cpp cmd_demo.cpp cmd_bench.cpp cmd_validate.cpp cmd_stress.cpp cmd_mesh.cpp)
 set(_libs trocar_engine trocar_param trocar_mesh)
 if(TARGET trocar_scripting)
   list(APPEND _sources cmd_check.cpp)
@@ -18,6 +18,10 @@ if(TARGET trocar_session)
                        cmd_report_validity.cpp assess_cohorts.cpp
                        bench_scene.cpp)
   list(APPEND _libs trocar_session)
+endif()
+if(TARGET trocar_assets)
+  list(APPEND _sources cmd_asset.cpp cmd_mesh_tet.cpp)  # the anatomy asset pipeline, mesh tet
+  list(APPEND _libs trocar_assets)
 endif()
 if(TARGET trocar_session_viewer)
   list(APPEND _sources cmd_snapshot.cpp run_view.cpp)
