@@ -30,7 +30,8 @@ int fail(const std::string& what, const Error& e) {
 int run_phantom(const std::vector<std::string>& argv) {
   Args args("asset phantom", {"--help"}, {"--side", "--out", "--voxel", "--labels"});
   if (!args.parse(argv)) return usage_error("asset phantom", args.error());
-  if (!args.positional().empty()) return usage_error("asset phantom", "unexpected argument '" + args.positional()[0] + "'");
+  if (!args.positional().empty())
+    return usage_error("asset phantom", "unexpected argument '" + args.positional()[0] + "'");
   assets::PhantomOptions o;
   const std::string side = args.get_or("--side", "right");
   if (side == "right") {
@@ -40,7 +41,8 @@ int run_phantom(const std::vector<std::string>& argv) {
   } else {
     return usage_error("asset phantom", "--side must be right or left, got '" + side + "'");
   }
-  if (!args.get_double("--voxel", 0.0005, &o.voxel)) return usage_error("asset phantom", args.error());
+  if (!args.get_double("--voxel", 0.0005, &o.voxel))
+    return usage_error("asset phantom", args.error());
   if (!(o.voxel >= 0.0002 && o.voxel <= 0.001)) {
     return usage_error("asset phantom", "--voxel must be 0.0002..0.001 (m)");
   }
@@ -50,7 +52,8 @@ int run_phantom(const std::vector<std::string>& argv) {
   const fs::path dir(*out);
   if (!fs::is_directory(dir, ec)) {
     const fs::path parent = dir.has_parent_path() ? dir.parent_path() : fs::path(".");
-    if (!fs::is_directory(parent, ec)) return usage_error("asset phantom", "no folder " + parent.string());
+    if (!fs::is_directory(parent, ec))
+      return usage_error("asset phantom", "no folder " + parent.string());
     fs::create_directory(dir, ec);
     if (ec) return fail("phantom", make_error(*out, "cannot create the folder"));
   }
@@ -58,13 +61,16 @@ int run_phantom(const std::vector<std::string>& argv) {
   if (!base.ok()) return fail("phantom", base.error());
   auto defects = assets::make_phantom_defects(o);
   if (!defects.ok()) return fail("phantom", defects.error());
-  for (const auto& [name, vol] : {std::pair{"volume.vti", &base.value()}, std::pair{"defects.vti", &defects.value()}}) {
+  for (const auto& [name, vol] :
+       {std::pair{"volume.vti", &base.value()}, std::pair{"defects.vti", &defects.value()}}) {
     const std::string path = (dir / name).string();
     if (auto r = assets::write_label_volume(*vol, path); !r) return fail("phantom", r.error());
-    std::printf("%s: %d x %d x %d voxels of %.4g m\n", path.c_str(), vol->nx, vol->ny, vol->nz, o.voxel);
+    std::printf("%s: %d x %d x %d voxels of %.4g m\n", path.c_str(), vol->nx, vol->ny, vol->nz,
+                o.voxel);
   }
   if (const auto labels = args.get("--labels")) {
-    if (auto r = assets::write_text_file(*labels, assets::phantom_label_csv()); !r) return fail("phantom", r.error());
+    if (auto r = assets::write_text_file(*labels, assets::phantom_label_csv()); !r)
+      return fail("phantom", r.error());
   }
   return kExitOk;
 }
@@ -89,12 +95,15 @@ int run_build(const std::vector<std::string>& argv) {
   o.labels = args.get_or("--labels", "");
   if (const auto only = args.get("--only")) o.only = split_names(*only);
   long triangles = 1000, texture = 128;
-  if (!args.get_int("--triangles", 1000, &triangles) || !args.get_int("--texture-size", 128, &texture) ||
+  if (!args.get_int("--triangles", 1000, &triangles) ||
+      !args.get_int("--texture-size", 128, &texture) ||
       !args.get_double("--tet-size", 0.0, &o.tet_size)) {
     return usage_error("asset build", args.error());
   }
-  if (triangles < 100 || triangles > 1000000) return usage_error("asset build", "--triangles must be 100..1000000");
-  if (texture < 16 || texture > 1024) return usage_error("asset build", "--texture-size must be 16..1024");
+  if (triangles < 100 || triangles > 1000000)
+    return usage_error("asset build", "--triangles must be 100..1000000");
+  if (texture < 16 || texture > 1024)
+    return usage_error("asset build", "--texture-size must be 16..1024");
   if (!(o.tet_size >= 0.0) || !std::isfinite(o.tet_size) || o.tet_size > 0.05) {
     return usage_error("asset build", "--tet-size must be 0..0.05 (m)");
   }
@@ -112,17 +121,19 @@ int run_build(const std::vector<std::string>& argv) {
     std::printf("[\n");
     for (std::size_t i = 0; i < r->structures.size(); ++i) {
       const auto& s = r->structures[i];
-      std::printf("  {\"name\": \"%s\", \"label\": %d, \"kind\": \"%s\", \"voxels\": %lld, \"voxel_volume\": %s, "
-                  "\"surface_volume\": %s, \"triangles\": %lld, \"tetrahedra\": %lld, \"seconds\": %s}%s\n",
-                  json_escape(s.name).c_str(), s.label, s.kind.c_str(), static_cast<long long>(s.voxels),
-                  json_number(s.voxel_volume).c_str(), json_number(s.surface_volume).c_str(),
-                  static_cast<long long>(s.triangles), static_cast<long long>(s.tetrahedra),
-                  json_number(s.seconds).c_str(), i + 1 < r->structures.size() ? "," : "");
+      std::printf(
+          "  {\"name\": \"%s\", \"label\": %d, \"kind\": \"%s\", \"voxels\": %lld, "
+          "\"voxel_volume\": %s, "
+          "\"surface_volume\": %s, \"triangles\": %lld, \"tetrahedra\": %lld, \"seconds\": %s}%s\n",
+          json_escape(s.name).c_str(), s.label, s.kind.c_str(), static_cast<long long>(s.voxels),
+          json_number(s.voxel_volume).c_str(), json_number(s.surface_volume).c_str(),
+          static_cast<long long>(s.triangles), static_cast<long long>(s.tetrahedra),
+          json_number(s.seconds).c_str(), i + 1 < r->structures.size() ? "," : "");
     }
     std::printf("]\n");
   } else {
-    std::printf("%s: %zu structures in %.1f s; manifest.json and manifest.lua written\n", o.dir.c_str(),
-                r->structures.size(), r->seconds);
+    std::printf("%s: %zu structures in %.1f s%s\n", o.dir.c_str(), r->structures.size(), r->seconds,
+                o.only.empty() ? "; manifest.json and manifest.lua written" : "");
   }
   return kExitOk;
 }
@@ -138,9 +149,11 @@ int run_asset(const std::vector<std::string>& argv) {
 CommandRegistration reg{
     "asset", "generate the inguinal phantom, build anatomy assets from label volumes",
     "usage: trocar asset phantom --side right|left --out DIR [--voxel M] [--labels FILE]\n"
-    "         writes DIR/volume.vti (normal anatomy) and DIR/defects.vti (hernia sacs); voxel in m\n"
+    "         writes DIR/volume.vti (normal anatomy) and DIR/defects.vti (hernia sacs); voxel in "
+    "m\n"
     "         (default 0.0005); --labels also writes the phantom's label table\n"
-    "       trocar asset build DIR [--labels FILE] [--only NAME,...] [--triangles N] [--tet-size M]\n"
+    "       trocar asset build DIR [--labels FILE] [--only NAME,...] [--triangles N] [--tet-size "
+    "M]\n"
     "                              [--texture-size PX] [--no-tet] [--no-regions] [--json]\n"
     "         surfaces/*.obj, volumes/*.msh (deformable), textures/*.png, manifest.json/.lua;\n"
     "         labels default DIR/labels.csv, else DIR/../labels.csv (docs/anatomy.md)",

@@ -23,8 +23,10 @@ int run_tet(const std::vector<std::string>& argv) {
   if (!args.get_double("--scale", 1.0, &scale) || !args.get_double("--size", 0.0, &size)) {
     return usage_error("mesh tet", args.error());
   }
-  if (!(scale > 0.0) || !std::isfinite(scale)) return usage_error("mesh tet", "--scale must be > 0");
-  if (!(size >= 0.0) || !std::isfinite(size)) return usage_error("mesh tet", "--size must be >= 0 (m)");
+  if (!(scale > 0.0) || !std::isfinite(scale))
+    return usage_error("mesh tet", "--scale must be > 0");
+  if (!(size >= 0.0) || !std::isfinite(size))
+    return usage_error("mesh tet", "--size must be >= 0 (m)");
   if (args.positional().size() != 1) return usage_error("mesh tet", "expected one SURFACE file");
   const auto out = args.get("--out");
   if (!out) return usage_error("mesh tet", "--out FILE.msh is required");
@@ -45,7 +47,8 @@ int run_tet(const std::vector<std::string>& argv) {
     return kExitFailure;
   }
   const SurfaceReport r = check_surface(m->surface);
-  if (const std::string w = unit_warning(path, r); !w.empty()) std::fprintf(stderr, "%s\n", w.c_str());
+  if (const std::string w = unit_warning(path, r); !w.empty())
+    std::fprintf(stderr, "%s\n", w.c_str());
   assets::TetOptions options;
   options.max_size = size;
   auto tets = assets::tetrahedralize(m->surface, *out, options, path);

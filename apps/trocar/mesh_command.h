@@ -13,7 +13,7 @@
 namespace trocar::app {
 
 struct LoadedMesh {
-  SurfaceMesh surface;            // a .msh volume's boundary triangles, or the surface
+  SurfaceMesh surface;  // a .msh volume's boundary triangles, or the surface
   std::int64_t tetrahedra = 0;
   bool volume_file = false;
 };

@@ -36,7 +36,8 @@ bool triangles_cross(const std::array<Vec3, 3>& s, const std::array<Vec3, 3>& t)
 
 }  // namespace
 
-void find_self_intersections(const SurfaceMesh& mesh, std::int64_t max_pairs, SurfaceReport& report) {
+void find_self_intersections(const SurfaceMesh& mesh, std::int64_t max_pairs,
+                             SurfaceReport& report) {
   const std::size_t n = mesh.triangles.size();
   if (n < 2) return;
   auto corner = [&mesh](std::size_t t, int k) -> const Vec3& {

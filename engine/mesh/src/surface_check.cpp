@@ -12,14 +12,18 @@ namespace trocar {
 
 namespace mesh_detail {
 // self_intersection.cpp
-void find_self_intersections(const SurfaceMesh& mesh, std::int64_t max_pairs, SurfaceReport& report);
+void find_self_intersections(const SurfaceMesh& mesh, std::int64_t max_pairs,
+                             SurfaceReport& report);
 }  // namespace mesh_detail
 
 const char* unit_name(UnitGuess unit) {
   switch (unit) {
-    case UnitGuess::kMetres: return "m";
-    case UnitGuess::kMillimetres: return "mm";
-    case UnitGuess::kUnknown: break;
+    case UnitGuess::kMetres:
+      return "m";
+    case UnitGuess::kMillimetres:
+      return "mm";
+    case UnitGuess::kUnknown:
+      break;
   }
   return "unknown";
 }
@@ -102,8 +106,9 @@ std::string solid_problem(const SurfaceReport& r) {
   if (!r.oriented) return "inconsistently oriented triangles (some face inward, some outward)";
   if (r.self_intersections > 0) {
     return "self-intersecting surface: " + std::to_string(r.self_intersections) +
-           " crossing triangle pairs (first: triangles " + std::to_string(r.first_intersection.first) +
-           " and " + std::to_string(r.first_intersection.second) + ")";
+           " crossing triangle pairs (first: triangles " +
+           std::to_string(r.first_intersection.first) + " and " +
+           std::to_string(r.first_intersection.second) + ")";
   }
   return {};
 }

@@ -23,8 +23,9 @@ namespace fs = std::filesystem;
 
 // tubes get cylindrical texture coordinates, sheets and solids planar ones
 UvMapping mapping_for(const Label& l) {
-  return (l.texture == "artery" || l.texture == "vein" || l.texture == "cord") ? UvMapping::kCylindrical
-                                                                               : UvMapping::kPlanar;
+  return (l.texture == "artery" || l.texture == "vein" || l.texture == "cord")
+             ? UvMapping::kCylindrical
+             : UvMapping::kPlanar;
 }
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -56,12 +57,14 @@ Result<BuildReport> build_assets(const BuildOptions& o) {
   std::error_code ec;
   if (!fs::is_directory(o.dir, ec)) return make_error(o.dir, "not a directory");
   if (o.target_triangles < 100 || o.target_triangles > 1'000'000) {
-    return make_error(o.dir, "target triangles must be 100..1000000, got " + std::to_string(o.target_triangles));
+    return make_error(
+        o.dir, "target triangles must be 100..1000000, got " + std::to_string(o.target_triangles));
   }
   std::string labels_path = o.labels;
   if (labels_path.empty()) {
     labels_path = (fs::path(o.dir) / "labels.csv").string();
-    if (!fs::exists(labels_path, ec)) labels_path = (fs::path(o.dir) / ".." / "labels.csv").lexically_normal().string();
+    if (!fs::exists(labels_path, ec))
+      labels_path = (fs::path(o.dir) / ".." / "labels.csv").lexically_normal().string();
   }
   auto table = load_label_table(labels_path);
   if (!table.ok()) return table.error();
@@ -69,7 +72,8 @@ Result<BuildReport> build_assets(const BuildOptions& o) {
   // the volumes: every .vti in DIR, in name order
   std::vector<std::string> volume_files;
   for (const auto& e : fs::directory_iterator(o.dir, ec)) {
-    if (e.is_regular_file() && e.path().extension() == ".vti") volume_files.push_back(e.path().string());
+    if (e.is_regular_file() && e.path().extension() == ".vti")
+      volume_files.push_back(e.path().string());
   }
   std::sort(volume_files.begin(), volume_files.end());
   if (volume_files.empty()) return make_error(o.dir, "no label volume (.vti) in the folder");
@@ -82,23 +86,27 @@ Result<BuildReport> build_assets(const BuildOptions& o) {
   }
   for (const std::string& name : o.only) {
     if (table->find(name) == nullptr) {
-      return make_error(labels_path, "unknown structure '" + name.substr(0, 64) + "' (not in the label table)");
+      return make_error(labels_path,
+                        "unknown structure '" + name.substr(0, 64) + "' (not in the label table)");
     }
   }
 
   // which labels each volume holds
   std::vector<std::pair<const Label*, std::size_t>> todo;  // label, volume index
   for (const Label& l : table->labels) {
-    if (!o.only.empty() && std::find(o.only.begin(), o.only.end(), l.name) == o.only.end()) continue;
+    if (!o.only.empty() && std::find(o.only.begin(), o.only.end(), l.name) == o.only.end())
+      continue;
     bool found = false;
     for (std::size_t vi = 0; vi < volumes.size() && !found; ++vi) {
-      if (std::find(volumes[vi].labels.begin(), volumes[vi].labels.end(), l.id) != volumes[vi].labels.end()) {
+      if (std::find(volumes[vi].labels.begin(), volumes[vi].labels.end(), l.id) !=
+          volumes[vi].labels.end()) {
         todo.emplace_back(&l, vi);
         found = true;
       }
     }
     if (!found && !o.only.empty()) {
-      return make_error(o.dir, "structure '" + l.name + "' (label " + std::to_string(l.id) + ") has no voxels in the volumes");
+      return make_error(o.dir, "structure '" + l.name + "' (label " + std::to_string(l.id) +
+                                   ") has no voxels in the volumes");
     }
     if (!found && o.progress) o.progress(l.name + ": no voxels, skipped");
   }
@@ -143,32 +151,34 @@ Result<BuildReport> build_assets(const BuildOptions& o) {
     if (o.progress) {
       char line[256];
       std::snprintf(line, sizeof line,
-                    "[%d/%zu] %-28s %9lld voxels -> %6lld triangles, volume %+5.2f %% of voxels, %6lld tets, %6.2f s",
+                    "[%d/%zu] %-28s %9lld voxels -> %6lld triangles, volume %+5.2f %% of voxels, "
+                    "%6lld tets, %6.2f s",
                     ++index, todo.size(), l.name.c_str(), static_cast<long long>(s.voxels),
                     static_cast<long long>(s.triangles),
                     100.0 * (s.surface_volume - s.voxel_volume) / s.voxel_volume,
                     static_cast<long long>(s.tetrahedra), s.seconds);
       o.progress(line);
     }
-    structures.push(Doc::object()
-                        .set("name", Doc::string(l.name))
-                        .set("label", Doc::number(l.id))
-                        .set("kind", Doc::string(s.kind))
-                        .set("variant", l.variant.empty() ? Doc::null() : Doc::string(l.variant))
-                        .set("color", Doc::array()
-                                          .push(Doc::number(l.rgb[0] / 255.0))
-                                          .push(Doc::number(l.rgb[1] / 255.0))
-                                          .push(Doc::number(l.rgb[2] / 255.0)))
-                        .set("texture", Doc::string("textures/" + l.texture + ".png"))
-                        .set("surface", Doc::string(obj))
-                        .set("volume_mesh", msh.empty() ? Doc::null() : Doc::string(msh))
-                        .set("bbox", Doc::object().set("min", Doc::vec3(sr.lo)).set("max", Doc::vec3(sr.hi)))
-                        .set("voxels", Doc::number(static_cast<double>(s.voxels)))
-                        .set("voxel_volume", Doc::number(s.voxel_volume))
-                        .set("surface_volume", Doc::number(s.surface_volume))
-                        .set("vertices", Doc::number(static_cast<double>(s.vertices)))
-                        .set("triangles", Doc::number(static_cast<double>(s.triangles)))
-                        .set("tetrahedra", Doc::number(static_cast<double>(s.tetrahedra))));
+    structures.push(
+        Doc::object()
+            .set("name", Doc::string(l.name))
+            .set("label", Doc::number(l.id))
+            .set("kind", Doc::string(s.kind))
+            .set("variant", l.variant.empty() ? Doc::null() : Doc::string(l.variant))
+            .set("color", Doc::array()
+                              .push(Doc::number(l.rgb[0] / 255.0))
+                              .push(Doc::number(l.rgb[1] / 255.0))
+                              .push(Doc::number(l.rgb[2] / 255.0)))
+            .set("texture", Doc::string("textures/" + l.texture + ".png"))
+            .set("surface", Doc::string(obj))
+            .set("volume_mesh", msh.empty() ? Doc::null() : Doc::string(msh))
+            .set("bbox", Doc::object().set("min", Doc::vec3(sr.lo)).set("max", Doc::vec3(sr.hi)))
+            .set("voxels", Doc::number(static_cast<double>(s.voxels)))
+            .set("voxel_volume", Doc::number(s.voxel_volume))
+            .set("surface_volume", Doc::number(s.surface_volume))
+            .set("vertices", Doc::number(static_cast<double>(s.vertices)))
+            .set("triangles", Doc::number(static_cast<double>(s.triangles)))
+            .set("tetrahedra", Doc::number(static_cast<double>(s.tetrahedra))));
     report.structures.push_back(s);
   }
   for (const std::string& t : textures) {
@@ -186,7 +196,8 @@ Result<BuildReport> build_assets(const BuildOptions& o) {
   double mean_x = 0.0;
   for (const LabelVolume& v : volumes) mean_x += v.origin.x + 0.5 * (v.nx - 1) * v.spacing.x;
   Doc files = Doc::array();
-  for (const std::string& f : volume_files) files.push(Doc::string(fs::path(f).filename().string()));
+  for (const std::string& f : volume_files)
+    files.push(Doc::string(fs::path(f).filename().string()));
   Doc defects = Doc::object();
   for (const Label& l : table->labels) {
     if (l.variant.empty()) continue;
@@ -204,18 +215,30 @@ Result<BuildReport> build_assets(const BuildOptions& o) {
           .set("name", Doc::string(fs::path(o.dir).lexically_normal().filename().string()))
           .set("side", Doc::string(mean_x >= 0.0 ? "right" : "left"))
           .set("units", Doc::string("m"))
-          .set("frame", Doc::object()
-                            .set("origin", Doc::string("midline, upper border of the pubic symphysis, on the plane of the transversalis fascia"))
-                            .set("x", Doc::string("patient's right (lateral on the right side, medial on the left)"))
-                            .set("y", Doc::string("cranial (inferior to superior)"))
-                            .set("z", Doc::string("from the abdominal wall into the abdomen, towards the laparoscope (anatomically posterior)")))
+          .set("frame",
+               Doc::object()
+                   .set("origin", Doc::string("midline, upper border of the pubic symphysis, on "
+                                              "the plane of the transversalis fascia"))
+                   .set("x", Doc::string(
+                                 "patient's right (lateral on the right side, medial on the left)"))
+                   .set("y", Doc::string("cranial (inferior to superior)"))
+                   .set("z", Doc::string("from the abdominal wall into the abdomen, towards the "
+                                         "laparoscope (anatomically posterior)")))
           .set("labels", Doc::string(fs::relative(labels_path, o.dir, ec).string()))
           .set("volumes", std::move(files))
           .set("structures", std::move(structures))
           .set("regions", std::move(regions))
           .set("defects", std::move(defects));
-  if (auto r = write_text_file((dir / "manifest.json").string(), report.manifest.to_json()); !r) return r.error();
-  if (auto r = write_text_file((dir / "manifest.lua").string(), report.manifest.to_lua()); !r) return r.error();
+  // a partial build (--only) updates its structures' files but leaves the folder's manifest
+  // alone: it would otherwise list only the rebuilt structures
+  if (o.only.empty()) {
+    if (auto r = write_text_file((dir / "manifest.json").string(), report.manifest.to_json()); !r)
+      return r.error();
+    if (auto r = write_text_file((dir / "manifest.lua").string(), report.manifest.to_lua()); !r)
+      return r.error();
+  } else if (o.progress) {
+    o.progress("partial build (--only): manifest.json and manifest.lua left unchanged");
+  }
   report.seconds = seconds_since(t_all);
   return report;
 }

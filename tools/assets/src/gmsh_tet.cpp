@@ -57,7 +57,8 @@ bool write_stl(const SurfaceMesh& s, const std::string& path) {
     const double len = norm(n);
     if (len > 0.0) n /= len;
     std::fprintf(f.get(), "facet normal %.9g %.9g %.9g\n outer loop\n", n.x, n.y, n.z);
-    for (const Vec3* p : {&a, &b, &c}) std::fprintf(f.get(), "  vertex %.9g %.9g %.9g\n", p->x, p->y, p->z);
+    for (const Vec3* p : {&a, &b, &c})
+      std::fprintf(f.get(), "  vertex %.9g %.9g %.9g\n", p->x, p->y, p->z);
     std::fprintf(f.get(), " endloop\nendfacet\n");
   }
   std::fprintf(f.get(), "endsolid trocar\n");
@@ -128,7 +129,8 @@ Result<TetResult> tetrahedralize(const SurfaceMesh& surface, const std::string& 
                                  (error_line.empty() ? std::string() : ": " + error_line));
   }
   auto mesh = load_gmsh(msh);
-  if (!mesh.ok()) return make_error(where, "gmsh's output does not read back: " + mesh.error().what);
+  if (!mesh.ok())
+    return make_error(where, "gmsh's output does not read back: " + mesh.error().what);
   if (mesh->tetrahedra.empty()) {
     return make_error(where, "gmsh produced no tetrahedra" +
                                  (error_line.empty() ? std::string() : ": " + error_line));
@@ -138,7 +140,8 @@ Result<TetResult> tetrahedralize(const SurfaceMesh& surface, const std::string& 
     const Vec3& a = mesh->nodes[static_cast<std::size_t>(t.v[0])];
     out.volume += std::abs(dot(mesh->nodes[static_cast<std::size_t>(t.v[1])] - a,
                                cross(mesh->nodes[static_cast<std::size_t>(t.v[2])] - a,
-                                     mesh->nodes[static_cast<std::size_t>(t.v[3])] - a))) / 6.0;
+                                     mesh->nodes[static_cast<std::size_t>(t.v[3])] - a))) /
+                  6.0;
   }
   fs::copy_file(msh, out_path, fs::copy_options::overwrite_existing, ec);
   if (ec) return make_error(out_path, "cannot write the volume mesh: " + ec.message());

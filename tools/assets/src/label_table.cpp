@@ -65,12 +65,14 @@ const std::vector<std::string>& defect_variants() {
   return names;
 }
 
-const char* kind_name(LabelKind kind) { return kind == LabelKind::kRigid ? "rigid" : "deformable"; }
+const char* kind_name(LabelKind kind) {
+  return kind == LabelKind::kRigid ? "rigid" : "deformable";
+}
 
 Result<LabelTable> parse_label_table(const std::string& text, const std::string& source) {
   if (text.size() > kMaxTableBytes) {
-    return make_error(source, "label table larger than 64 KiB (" + std::to_string(text.size()) +
-                                  " bytes)");
+    return make_error(source,
+                      "label table larger than 64 KiB (" + std::to_string(text.size()) + " bytes)");
   }
   LabelTable table;
   std::istringstream in(text);
@@ -112,21 +114,24 @@ Result<LabelTable> parse_label_table(const std::string& text, const std::string&
       return make_error(where, "label name must be 1-64 characters of a-z, 0-9 and _, got '" +
                                    f[1].substr(0, 64) + "'");
     }
-    if (table.find(f[1]) != nullptr) return make_error(where, "label name '" + f[1] + "' is listed twice");
+    if (table.find(f[1]) != nullptr)
+      return make_error(where, "label name '" + f[1] + "' is listed twice");
     l.name = f[1];
     if (f[2] == "rigid") {
       l.kind = LabelKind::kRigid;
     } else if (f[2] == "deformable") {
       l.kind = LabelKind::kDeformable;
     } else {
-      return make_error(where, "kind must be 'rigid' or 'deformable', got '" + f[2].substr(0, 32) + "'");
+      return make_error(where,
+                        "kind must be 'rigid' or 'deformable', got '" + f[2].substr(0, 32) + "'");
     }
     if (f[3].size() != 7 || f[3][0] != '#' ||
         !std::all_of(f[3].begin() + 1, f[3].end(), [](char c) { return hex_digit(c) >= 0; })) {
       return make_error(where, "color must be #rrggbb, got '" + f[3].substr(0, 16) + "'");
     }
     for (int k = 0; k < 3; ++k) {
-      l.rgb[k] = static_cast<std::uint8_t>(hex_digit(f[3][1 + 2 * k]) * 16 + hex_digit(f[3][2 + 2 * k]));
+      l.rgb[k] =
+          static_cast<std::uint8_t>(hex_digit(f[3][1 + 2 * k]) * 16 + hex_digit(f[3][2 + 2 * k]));
     }
     const auto& tex = texture_names();
     if (std::find(tex.begin(), tex.end(), f[4]) == tex.end()) {
@@ -153,7 +158,8 @@ Result<LabelTable> load_label_table(const std::string& path) {
     return make_error(path, "cannot open the label table (missing or not a regular file)");
   }
   const auto size = std::filesystem::file_size(path, ec);
-  if (ec || size > kMaxTableBytes) return make_error(path, "label table missing or larger than 64 KiB");
+  if (ec || size > kMaxTableBytes)
+    return make_error(path, "label table missing or larger than 64 KiB");
   std::ifstream f(path, std::ios::binary);
   std::ostringstream s;
   s << f.rdbuf();

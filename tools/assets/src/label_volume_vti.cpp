@@ -25,7 +25,8 @@ constexpr std::uintmax_t kMaxFileBytes = std::uintmax_t{512} * 1024 * 1024;
 }  // namespace
 
 Result<void> write_label_volume(const LabelVolume& volume, const std::string& path) {
-  if (auto r = check_volume_shape(path, volume.nx, volume.ny, volume.nz, volume.spacing); !r) return r;
+  if (auto r = check_volume_shape(path, volume.nx, volume.ny, volume.nz, volume.spacing); !r)
+    return r;
   vtkNew<vtkImageData> image;
   image->SetDimensions(volume.nx, volume.ny, volume.nz);
   image->SetOrigin(volume.origin.x, volume.origin.y, volume.origin.z);
@@ -88,12 +89,14 @@ Result<LabelVolume> read_label_volume(const std::string& path) {
   if (array == nullptr && image->GetPointData()->GetNumberOfArrays() == 1) {
     array = image->GetPointData()->GetArray(0);
   }
-  if (array == nullptr) return make_error(path, "no point-data array named 'labels' (nor active scalars)");
+  if (array == nullptr)
+    return make_error(path, "no point-data array named 'labels' (nor active scalars)");
   auto* uchar = vtkUnsignedCharArray::SafeDownCast(array);
   if (uchar == nullptr || uchar->GetNumberOfComponents() != 1) {
-    return make_error(path, std::string("the label array must be one-component unsigned char (uint8), got ") +
-                                array->GetDataTypeAsString() + " with " +
-                                std::to_string(array->GetNumberOfComponents()) + " components");
+    return make_error(
+        path, std::string("the label array must be one-component unsigned char (uint8), got ") +
+                  array->GetDataTypeAsString() + " with " +
+                  std::to_string(array->GetNumberOfComponents()) + " components");
   }
   LabelVolume v;
   v.nx = static_cast<int>(nx);

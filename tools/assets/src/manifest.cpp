@@ -24,7 +24,8 @@ std::string quoted(const std::string& s) {
       o += c;
     } else if (static_cast<unsigned char>(c) < 0x20) {
       char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
+      std::snprintf(buf, sizeof buf, "\\u%04x",
+                    static_cast<unsigned>(static_cast<unsigned char>(c)));
       o += buf;
     } else {
       o += c;
@@ -42,7 +43,8 @@ std::string lua_quoted(const std::string& s) {
       o += '\\';
       o += c;
     } else if (static_cast<unsigned char>(c) < 0x20) {
-      o += "\\" + std::to_string(static_cast<unsigned>(static_cast<unsigned char>(c)));
+      o += '\\';
+      o += std::to_string(static_cast<unsigned>(static_cast<unsigned char>(c)));
     } else {
       o += c;
     }
@@ -118,7 +120,8 @@ std::string Doc::to_json() const {
   return out + "\n";
 }
 std::string Doc::to_lua() const {
-  std::string out = "-- written by trocar asset build (docs/anatomy.md); units m, scene frame\nreturn ";
+  std::string out =
+      "-- written by trocar asset build (docs/anatomy.md); units m, scene frame\nreturn ";
   lua(out, 0);
   return out + "\n";
 }
@@ -126,16 +129,27 @@ std::string Doc::to_lua() const {
 void Doc::json(std::string& out, int indent) const {
   const std::string pad(static_cast<std::size_t>(indent + 2), ' ');
   switch (type_) {
-    case Type::kNull: out += "null"; return;
-    case Type::kBool: out += bool_ ? "true" : "false"; return;
-    case Type::kNumber: out += num(number_); return;
-    case Type::kString: out += quoted(string_); return;
+    case Type::kNull:
+      out += "null";
+      return;
+    case Type::kBool:
+      out += bool_ ? "true" : "false";
+      return;
+    case Type::kNumber:
+      out += num(number_);
+      return;
+    case Type::kString:
+      out += quoted(string_);
+      return;
     case Type::kArray:
       if (items_.empty()) {
         out += "[]";
       } else if (is_flat(items_)) {
         out += "[";
-        for (std::size_t i = 0; i < items_.size(); ++i) out += (i ? ", " : "") + num(items_[i].number_);
+        for (std::size_t i = 0; i < items_.size(); ++i) {
+          if (i > 0) out += ", ";
+          out += num(items_[i].number_);
+        }
         out += "]";
       } else {
         out += "[\n";
@@ -150,7 +164,9 @@ void Doc::json(std::string& out, int indent) const {
     case Type::kObject:
       out += "{\n";
       for (std::size_t i = 0; i < fields_.size(); ++i) {
-        out += pad + quoted(fields_[i].first) + ": ";
+        out += pad;
+        out += quoted(fields_[i].first);
+        out += ": ";
         fields_[i].second.json(out, indent + 2);
         out += i + 1 < fields_.size() ? ",\n" : "\n";
       }
@@ -162,14 +178,25 @@ void Doc::json(std::string& out, int indent) const {
 void Doc::lua(std::string& out, int indent) const {
   const std::string pad(static_cast<std::size_t>(indent + 2), ' ');
   switch (type_) {
-    case Type::kNull: out += "nil"; return;
-    case Type::kBool: out += bool_ ? "true" : "false"; return;
-    case Type::kNumber: out += num(number_); return;
-    case Type::kString: out += lua_quoted(string_); return;
+    case Type::kNull:
+      out += "nil";
+      return;
+    case Type::kBool:
+      out += bool_ ? "true" : "false";
+      return;
+    case Type::kNumber:
+      out += num(number_);
+      return;
+    case Type::kString:
+      out += lua_quoted(string_);
+      return;
     case Type::kArray:
       if (is_flat(items_)) {
         out += "{";
-        for (std::size_t i = 0; i < items_.size(); ++i) out += (i ? ", " : "") + num(items_[i].number_);
+        for (std::size_t i = 0; i < items_.size(); ++i) {
+          if (i > 0) out += ", ";
+          out += num(items_[i].number_);
+        }
         out += "}";
       } else {
         out += "{\n";
@@ -185,7 +212,15 @@ void Doc::lua(std::string& out, int indent) const {
       out += "{\n";
       for (const auto& [k, v] : fields_) {
         if (v.type() == Type::kNull) continue;  // a nil field is an absent field in Lua
-        out += pad + (is_identifier(k) ? k : "[" + lua_quoted(k) + "]") + " = ";
+        out += pad;
+        if (is_identifier(k)) {
+          out += k;
+        } else {
+          out += '[';
+          out += lua_quoted(k);
+          out += ']';
+        }
+        out += " = ";
         v.lua(out, indent + 2);
         out += ",\n";
       }

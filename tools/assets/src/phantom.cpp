@@ -15,7 +15,7 @@ using phantom::Shape;
 namespace {
 
 // --- the region: midline to beyond the ASIS, below the pubis to above the ring, wall to psoas
-constexpr double kXMax = 0.150;                 // ASIS at x ~ 0.123 (below) plus margin
+constexpr double kXMax = 0.150;  // ASIS at x ~ 0.123 (below) plus margin
 constexpr double kYMin = -0.035, kYMax = 0.100;
 constexpr double kZMin = -0.020, kZMax = 0.060;
 
@@ -32,11 +32,15 @@ const Vec3 kRingCentre{0.065, 0.037, -0.0005};
 constexpr double kRingHoleA = 0.0050, kRingHoleB = 0.0065;
 
 // the lower edge of the wall: the iliopubic tract line, from the tubercle up to the ASIS
-double wall_edge_y(double x) { return std::max(0.0, kIptSlope * (x - kTubercleX)); }
+double wall_edge_y(double x) {
+  return std::max(0.0, kIptSlope * (x - kTubercleX));
+}
 // the lateral edge of rectus abdominis: ~0.03 m from the midline at the pubis, widening
 // upwards so that the inferior epigastric vessels cross it ~0.06 m above the symphysis
 // (anatomyexpert: a third of the way to the umbilicus) (derived)
-double rectus_edge_x(double y) { return 0.030 + 0.25 * std::max(0.0, y); }
+double rectus_edge_x(double y) {
+  return 0.030 + 0.25 * std::max(0.0, y);
+}
 // the arch of transversus abdominis above the ring and Hesselbach's triangle: 0.025 m above the
 // tract medially (the floor of the triangle is fascia only, Netter 253), closing to 0.006 m near
 // the ASIS where the muscle arises from the tract (Gilroy 1992) (derived)
@@ -44,7 +48,9 @@ double transversus_floor_y(double x) {
   const double rise = x <= 0.09 ? 0.025 : (x >= 0.13 ? 0.006 : 0.025 - (x - 0.09) * (0.019 / 0.04));
   return wall_edge_y(x) + rise;
 }
-bool in_ring_hole(const Vec3& p) { return phantom::in_ellipse(p, kRingCentre, kRingHoleA, kRingHoleB); }
+bool in_ring_hole(const Vec3& p) {
+  return phantom::in_ellipse(p, kRingCentre, kRingHoleA, kRingHoleB);
+}
 
 struct Painted {
   std::uint8_t id;
@@ -85,33 +91,49 @@ std::vector<Painted> normal_anatomy() {
   //   the literature; Gilroy 1992, Teoh 1999 for its course)
   s.push_back({7, phantom::tube({{kTubercleX, 0.0015, 0.001}, {0.125, 0.0715, 0.001}}, 0.002)});
   // 15 internal ring: the fascial margin of the opening (3 mm band)
-  s.push_back({15, phantom::elliptic_ring(kRingCentre, kRingHoleA + 0.0015, kRingHoleB + 0.0015, 0.0015)});
+  s.push_back(
+      {15, phantom::elliptic_ring(kRingCentre, kRingHoleA + 0.0015, kRingHoleB + 0.0015, 0.0015)});
   // 9 external iliac artery, 7.5 mm (CTA mean; use 6-9 mm), along the psoas' medial border to
   //   the mid-inguinal point under the tract; ASIS-to-vessels 0.06 m (cadaver study) (derived)
-  s.push_back({9, phantom::tube({{0.060, 0.100, 0.042}, {0.070, 0.045, 0.016}, {0.073, 0.015, 0.005},
+  s.push_back({9, phantom::tube({{0.060, 0.100, 0.042},
+                                 {0.070, 0.045, 0.016},
+                                 {0.073, 0.015, 0.005},
                                  {0.075, -0.035, -0.014}},
                                 0.00375)});
   // 10 external iliac vein, 12 mm (IVUS 12.8-13.5 mm; use 10-14), medial to the artery
-  s.push_back({10, phantom::tube({{0.046, 0.100, 0.046}, {0.052, 0.045, 0.020}, {0.056, 0.012, 0.006},
+  s.push_back({10, phantom::tube({{0.046, 0.100, 0.046},
+                                  {0.052, 0.045, 0.020},
+                                  {0.056, 0.012, 0.006},
                                   {0.058, -0.035, -0.014}},
                                  0.006)});
   // 8 inferior epigastric vessels: artery 1.9-3.7 mm with venae comitantes (Petrossian 1994,
   //   Mustafa 2021) as one 4 mm bundle; from the distal external iliac just above the ligament,
   //   hugging the ring's medial border, 0.05 m from the midline at the mid-inguinal point
   //   (CTA 2015: 0.0517 +- 0.0093 m), to the rectus edge ~0.06 m up (derived)
-  s.push_back({8, phantom::tube({{0.0705, 0.031, 0.0115}, {0.0600, 0.030, 0.0045}, {0.0560, 0.040, 0.0025},
-                                 {0.0500, 0.060, 0.0025}, {0.0400, 0.100, 0.0020}},
+  s.push_back({8, phantom::tube({{0.0705, 0.031, 0.0115},
+                                 {0.0600, 0.030, 0.0045},
+                                 {0.0560, 0.040, 0.0025},
+                                 {0.0500, 0.060, 0.0025},
+                                 {0.0400, 0.100, 0.0020}},
                                 0.002)});
   // 11 vas deferens, 2.5 mm (use 2-3 mm): out of the ring, round the epigastric vessels' origin,
   //   over the external iliac vein, medially down into the pelvis (Semmelweis notes)
-  s.push_back({11, phantom::tube({{0.064, 0.034, -0.010}, {0.063, 0.033, 0.001}, {0.062, 0.029, 0.009},
-                                  {0.061, 0.028, 0.020}, {0.054, 0.026, 0.025}, {0.040, 0.018, 0.031},
+  s.push_back({11, phantom::tube({{0.064, 0.034, -0.010},
+                                  {0.063, 0.033, 0.001},
+                                  {0.062, 0.029, 0.009},
+                                  {0.061, 0.028, 0.020},
+                                  {0.054, 0.026, 0.025},
+                                  {0.040, 0.018, 0.031},
                                   {0.020, 0.004, 0.037}},
                                  0.00125)});
   // 12 spermatic (testicular) vessels, a 2.4 mm bundle (artery 0.2-1.9 mm, Urology 2004; vein
   //   diameters a gap): out of the ring laterally and up along the psoas
-  s.push_back({12, phantom::tube({{0.066, 0.036, -0.010}, {0.067, 0.037, 0.001}, {0.074, 0.039, 0.006},
-                                  {0.082, 0.042, 0.011}, {0.092, 0.060, 0.019}, {0.100, 0.100, 0.033}},
+  s.push_back({12, phantom::tube({{0.066, 0.036, -0.010},
+                                  {0.067, 0.037, 0.001},
+                                  {0.074, 0.039, 0.006},
+                                  {0.082, 0.042, 0.011},
+                                  {0.092, 0.060, 0.019},
+                                  {0.100, 0.100, 0.033}},
                                  0.0012)});
   // 13 femoral canal: ring ~0.0125 m across and canal ~0.0125 m long (Gray's / Moore), between
   //   Cooper's ligament (behind), the tract (in front), the lacunar ligament (medial) and the
@@ -126,18 +148,22 @@ std::vector<Painted> defect_sacs() {
   std::vector<Painted> s;
   // 20 indirect: through the deep ring, lateral to the epigastric vessels, forwards and medially
   //    along the inguinal canal (0.03 m deep)
-  s.push_back({20, phantom::tapered({0.065, 0.037, 0.0005}, {0.058, 0.030, -0.028}, 0.0055, 0.009)});
+  s.push_back(
+      {20, phantom::tapered({0.065, 0.037, 0.0005}, {0.058, 0.030, -0.028}, 0.0055, 0.009)});
   // 21 direct: in Hesselbach's triangle (medial to the vessels, above the tract, lateral to
   //    rectus), 0.02 m deep
-  s.push_back({21, phantom::tapered({0.048, 0.026, -0.0015}, {0.048, 0.022, -0.020}, 0.008, 0.0105)});
+  s.push_back(
+      {21, phantom::tapered({0.048, 0.026, -0.0015}, {0.048, 0.022, -0.020}, 0.008, 0.0105)});
   // 22 femoral: down the femoral canal, below the tract, medial to the femoral vein
-  s.push_back({22, phantom::tapered({0.042, 0.006, 0.004}, {0.043, -0.015, -0.010}, 0.0045, 0.007)});
+  s.push_back(
+      {22, phantom::tapered({0.042, 0.006, 0.004}, {0.043, -0.015, -0.010}, 0.0045, 0.007)});
   return s;
 }
 
 Result<LabelVolume> paint(const PhantomOptions& o, const std::vector<Painted>& shapes) {
   if (!(o.voxel >= 0.0002 && o.voxel <= 0.001)) {
-    return make_error("phantom", "voxel size must be 0.0002..0.001 m, got " + std::to_string(o.voxel));
+    return make_error("phantom",
+                      "voxel size must be 0.0002..0.001 m, got " + std::to_string(o.voxel));
   }
   LabelVolume v;
   v.spacing = {o.voxel, o.voxel, o.voxel};
@@ -195,7 +221,9 @@ const char* phantom_label_csv() {
          "22,sac_femoral,deformable,#e8b8b0,peritoneum,femoral\n";
 }
 
-Result<LabelVolume> make_phantom(const PhantomOptions& options) { return paint(options, normal_anatomy()); }
+Result<LabelVolume> make_phantom(const PhantomOptions& options) {
+  return paint(options, normal_anatomy());
+}
 
 Result<LabelVolume> make_phantom_defects(const PhantomOptions& options) {
   return paint(options, defect_sacs());

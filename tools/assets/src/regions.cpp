@@ -25,7 +25,8 @@ class Points {
     if (it != cache_.end()) return &it->second;
     const Label* l = table_.find(name);
     if (l == nullptr) {
-      return make_error("region '" + region + "'", "needs label '" + name + "', which the label table does not define");
+      return make_error("region '" + region + "'",
+                        "needs label '" + name + "', which the label table does not define");
     }
     std::vector<Vec3> pts;
     for (const LabelVolume& v : volumes_) {
@@ -38,7 +39,8 @@ class Points {
       }
     }
     if (pts.empty()) {
-      return make_error("region '" + region + "'", "needs label '" + name + "', which has no voxels");
+      return make_error("region '" + region + "'",
+                        "needs label '" + name + "', which has no voxels");
     }
     return &cache_.emplace(name, std::move(pts)).first->second;
   }
@@ -94,7 +96,8 @@ Doc point_region(const std::string& name, const std::string& kind, const std::st
       .set("radius", Doc::number(radius));
 }
 
-Doc polygon_region(const std::string& name, const std::string& kind, const std::vector<Vec3>& poly) {
+Doc polygon_region(const std::string& name, const std::string& kind,
+                   const std::vector<Vec3>& poly) {
   Vec3 c;
   for (const Vec3& p : poly) c += p;
   c /= static_cast<double>(poly.size());
@@ -130,18 +133,20 @@ Result<Doc> derive_regions(const std::vector<LabelVolume>& volumes, const LabelT
   const double lateral = centroid(fascia).x >= 0.0 ? 1.0 : -1.0;
 
   // landmarks on a structure: the structure's voxel nearest its centroid
-  for (const char* name : {"coopers_ligament", "inferior_epigastric_vessels", "vas_deferens",
-                           "spermatic_vessels", "external_iliac_artery", "external_iliac_vein",
-                           "iliopubic_tract", "femoral_canal"}) {
+  for (const char* name :
+       {"coopers_ligament", "inferior_epigastric_vessels", "vas_deferens", "spermatic_vessels",
+        "external_iliac_artery", "external_iliac_vein", "iliopubic_tract", "femoral_canal"}) {
     TROCAR_POINTS(p, name, name);
     const Vec3 c = centroid(p);
-    regions.push(point_region(name, "landmark", name, argmin(p, [&c](const Vec3& q) { return norm2(q - c); }),
+    regions.push(point_region(name, "landmark", name,
+                              argmin(p, [&c](const Vec3& q) { return norm2(q - c); }),
                               kLandmarkRadius));
   }
   // the pubic tubercle: the medial attachment of the iliopubic tract
   TROCAR_POINTS(ipt, "iliopubic_tract", "pubic_tubercle");
   const Vec3 tubercle = argmin(ipt, [lateral](const Vec3& q) { return lateral * q.x; });
-  regions.push(point_region("pubic_tubercle", "landmark", "iliopubic_tract", tubercle, kLandmarkRadius));
+  regions.push(
+      point_region("pubic_tubercle", "landmark", "iliopubic_tract", tubercle, kLandmarkRadius));
   // the internal ring: the centre of its fascial margin, radius to the margin's middle
   TROCAR_POINTS(ring, "internal_ring", "internal_ring");
   const Vec3 ring_c = centroid(ring);
@@ -177,15 +182,19 @@ Result<Doc> derive_regions(const std::vector<LabelVolume>& volumes, const LabelT
   TROCAR_POINTS(transversus, "transversus_abdominis", "mpo");
   TROCAR_POINTS(rectus, "rectus_abdominis", "mpo");
   const Vec3 cooper_end = argmin(cooper, [lateral](const Vec3& q) { return -lateral * q.x; });
-  const Vec3 ipt_mid = argmin(ipt, [&](const Vec3& q) { return std::abs(norm(q - ring_c) - 0.03) + (lateral * (q.x - ring_c.x) > 0 ? 0 : 1); });
+  const Vec3 ipt_mid = argmin(ipt, [&](const Vec3& q) {
+    return std::abs(norm(q - ring_c) - 0.03) + (lateral * (q.x - ring_c.x) > 0 ? 0 : 1);
+  });
   const Vec3 psoas_edge = argmin(psoas, [&ipt_mid](const Vec3& q) { return norm2(q - ipt_mid); });
   const Vec3 arch = argmin(transversus, [&ring_c](const Vec3& q) {
     return std::abs(q.x - ring_c.x) < 0.005 ? q.y : std::numeric_limits<double>::infinity();
   });
   const Vec3 rectus_edge = argmin(rectus, [&arch, lateral](const Vec3& q) {
-    return std::abs(q.y - arch.y) < 0.002 ? -lateral * q.x : std::numeric_limits<double>::infinity();
+    return std::abs(q.y - arch.y) < 0.002 ? -lateral * q.x
+                                          : std::numeric_limits<double>::infinity();
   });
-  regions.push(polygon_region("myopectineal_orifice", "mpo", {tubercle, cooper_end, psoas_edge, arch, rectus_edge}));
+  regions.push(polygon_region("myopectineal_orifice", "mpo",
+                              {tubercle, cooper_end, psoas_edge, arch, rectus_edge}));
 
   // defects: for each sac, its opening on the cavity side (the voxels within 1 mm of the sac's
   // largest z), the radius of that opening and the depth of the sac

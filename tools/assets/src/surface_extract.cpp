@@ -24,6 +24,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "trocar/surface_check.h"
 #include "vtk_errors.h"
 
 namespace trocar::assets {
@@ -53,7 +54,8 @@ bool crop_binary(const LabelVolume& v, std::uint8_t id, vtkImageData* out, std::
                        hi[2] - lo[2] + 1 + 2 * kPad};
   out->SetDimensions(dims);
   out->SetSpacing(v.spacing.x, v.spacing.y, v.spacing.z);
-  out->SetOrigin(v.origin.x + (lo[0] - kPad) * v.spacing.x, v.origin.y + (lo[1] - kPad) * v.spacing.y,
+  out->SetOrigin(v.origin.x + (lo[0] - kPad) * v.spacing.x,
+                 v.origin.y + (lo[1] - kPad) * v.spacing.y,
                  v.origin.z + (lo[2] - kPad) * v.spacing.z);
   vtkNew<vtkUnsignedCharArray> a;
   a->SetNumberOfTuples(static_cast<vtkIdType>(dims[0]) * dims[1] * dims[2]);
@@ -62,9 +64,10 @@ bool crop_binary(const LabelVolume& v, std::uint8_t id, vtkImageData* out, std::
     for (int j = lo[1]; j <= hi[1]; ++j) {
       for (int i = lo[0]; i <= hi[0]; ++i) {
         if (v.labels[v.index(i, j, k)] != id) continue;
-        const vtkIdType n = (i - lo[0] + kPad) +
-                            static_cast<vtkIdType>(dims[0]) *
-                                ((j - lo[1] + kPad) + static_cast<vtkIdType>(dims[1]) * (k - lo[2] + kPad));
+        const vtkIdType n =
+            (i - lo[0] + kPad) +
+            static_cast<vtkIdType>(dims[0]) *
+                ((j - lo[1] + kPad) + static_cast<vtkIdType>(dims[1]) * (k - lo[2] + kPad));
         a->SetValue(n, 1);
       }
     }
@@ -72,6 +75,8 @@ bool crop_binary(const LabelVolume& v, std::uint8_t id, vtkImageData* out, std::
   out->GetPointData()->SetScalars(a);
   return true;
 }
+
+Result<LabelSurface> to_label_surface(vtkPolyData* mesh, const ExtractOptions& o);
 
 }  // namespace
 
@@ -106,18 +111,46 @@ Result<LabelSurface> extract_label_surface(const LabelVolume& volume, std::uint8
   vtkPolyData* smoothed = smooth->GetOutput();
   const vtkIdType n_in = smoothed->GetNumberOfPolys();
   if (n_in == 0 || errors.any()) {
-    return make_error(where, "label " + std::to_string(id) + ": no surface extracted " + errors.text());
+    return make_error(where,
+                      "label " + std::to_string(id) + ": no surface extracted " + errors.text());
   }
 
-  vtkSmartPointer<vtkPolyData> mesh = smoothed;
-  if (o.target_triangles > 0 && n_in > o.target_triangles) {
-    vtkNew<vtkQuadricDecimation> decimate;
-    decimate->SetInputData(smoothed);
-    decimate->SetTargetReduction(1.0 - static_cast<double>(o.target_triangles) / static_cast<double>(n_in));
-    decimate->VolumePreservationOn();  // keeps the enclosed volume within the 2 % budget
-    decimate->Update();
-    mesh = decimate->GetOutput();
+  // Quadric decimation first (best shape and volume for its size); where it leaves non-manifold
+  // or boundary edges, again aiming at 1/0.9, 1/0.8, 2 and 4 times the target, and last
+  // the smoothed surface undecimated (closed, volume kept; more triangles than asked for).
+  // (vtkDecimatePro with PreserveTopology keeps it closed too, but loses ~3 % of a thin tube's
+  // volume, over the 2 % budget.)
+  constexpr double kKeep[] = {1.0, 0.9, 0.8, 0.5, 0.25};
+  constexpr int kMethods = 6;
+  for (int method = 0; method < kMethods; ++method) {
+    const double target =
+        static_cast<double>(o.target_triangles) / (method < 5 ? kKeep[method] : 1.0);
+    const double reduction = o.target_triangles > 0 && static_cast<double>(n_in) > target
+                                 ? 1.0 - target / static_cast<double>(n_in)
+                                 : 0.0;
+    vtkSmartPointer<vtkPolyData> mesh = smoothed;
+    if (reduction > 0.0 && method < 5) {
+      vtkNew<vtkQuadricDecimation> decimate;
+      decimate->SetInputData(smoothed);
+      decimate->SetTargetReduction(reduction);
+      decimate->VolumePreservationOn();  // keeps the enclosed volume within the 2 % budget
+      decimate->Update();
+      mesh = decimate->GetOutput();
+    }
+    auto s = to_label_surface(mesh, o);
+    if (!s.ok()) return make_error(where, "label " + std::to_string(id) + ": " + s.error().what);
+    s->voxels = out.voxels;
+    s->voxel_volume = out.voxel_volume;
+    s->decimator = method < 5 && reduction > 0.0 ? "quadric" : "none";
+    if (check_surface(s->mesh).closed || method == kMethods - 1) return s;
   }
+  return make_error(where, "label " + std::to_string(id) + ": unreachable");
+}
+
+namespace {
+
+Result<LabelSurface> to_label_surface(vtkPolyData* mesh, const ExtractOptions& o) {
+  LabelSurface out;
   vtkNew<vtkCleanPolyData> clean;  // merges coincident points left by decimation
   clean->SetInputData(mesh);
   clean->PointMergingOn();
@@ -152,7 +185,7 @@ Result<LabelSurface> extract_label_surface(const LabelVolume& volume, std::uint8
   vtkDataSet* result = uv->GetOutput();
   auto* poly = vtkPolyData::SafeDownCast(result);
   if (poly == nullptr || poly->GetNumberOfPolys() == 0) {
-    return make_error(where, "label " + std::to_string(id) + ": decimation left no triangles");
+    return make_error("", "decimation left no triangles");
   }
 
   const vtkIdType np = poly->GetNumberOfPoints();
@@ -204,10 +237,13 @@ Result<LabelSurface> extract_label_surface(const LabelVolume& volume, std::uint8
   return out;
 }
 
+}  // namespace
+
 Result<void> write_obj(const LabelSurface& s, const std::string& path, const std::string& name) {
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "w"), &std::fclose);
   if (!f) return make_error(path, "cannot open the file for writing");
-  std::fprintf(f.get(), "# %s: written by trocar asset build; units m, scene frame (docs/anatomy.md)\n",
+  std::fprintf(f.get(),
+               "# %s: written by trocar asset build; units m, scene frame (docs/anatomy.md)\n",
                name.c_str());
   std::fprintf(f.get(), "o %s\n", name.c_str());
   for (const Vec3& p : s.mesh.nodes) std::fprintf(f.get(), "v %.7f %.7f %.7f\n", p.x, p.y, p.z);

@@ -102,7 +102,9 @@ Colour shade(const std::string& name, double u, double v) {
           std::min(1.0, (0.72 - 0.20 * capillary) * k + 0.25 * sheen)};
 }
 
-std::uint8_t byte(double c) { return static_cast<std::uint8_t>(std::lround(std::clamp(c, 0.0, 1.0) * 255.0)); }
+std::uint8_t byte(double c) {
+  return static_cast<std::uint8_t>(std::lround(std::clamp(c, 0.0, 1.0) * 255.0));
+}
 
 }  // namespace
 
@@ -112,7 +114,8 @@ Result<Rgb8Image> make_texture(const std::string& name, int size) {
     return make_error("texture", "unknown texture '" + name.substr(0, 32) + "'");
   }
   if (size < 16 || size > 1024) {
-    return make_error("texture", "texture size must be 16..1024 pixels, got " + std::to_string(size));
+    return make_error("texture",
+                      "texture size must be 16..1024 pixels, got " + std::to_string(size));
   }
   Rgb8Image img;
   img.width = img.height = size;
@@ -121,7 +124,8 @@ Result<Rgb8Image> make_texture(const std::string& name, int size) {
     for (int x = 0; x < size; ++x) {
       const Colour c = shade(name, (x + 0.5) / size, (y + 0.5) / size);
       std::uint8_t* p = &img.pixels[(static_cast<std::size_t>(y) * static_cast<std::size_t>(size) +
-                                     static_cast<std::size_t>(x)) * 3];
+                                     static_cast<std::size_t>(x)) *
+                                    3];
       p[0] = byte(c.r);
       p[1] = byte(c.g);
       p[2] = byte(c.b);

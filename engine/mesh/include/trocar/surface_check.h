@@ -26,7 +26,7 @@ const char* unit_name(UnitGuess unit);
 UnitGuess guess_units(double largest_extent);
 
 struct SelfIntersection {
-  std::int32_t first = -1;   // triangle indices
+  std::int32_t first = -1;  // triangle indices
   std::int32_t second = -1;
 };
 
@@ -38,11 +38,12 @@ struct SurfaceReport {
   std::int64_t nonmanifold_edges = 0;  // edges with three or more triangles
   bool oriented = false;               // every interior edge is used once in each direction
   bool closed = false;                 // no boundary or non-manifold edge
-  std::int64_t self_intersections = 0; // triangle pairs that cross (pairs sharing a vertex skipped)
-  SelfIntersection first_intersection; // the first such pair, for messages
-  bool intersection_complete = true;   // false when max_pairs stopped the search early
-  double volume = 0.0;                 // |enclosed volume| (file units^3), only when closed
-  double area = 0.0;                   // file units^2
+  std::int64_t self_intersections =
+      0;  // triangle pairs that cross (pairs sharing a vertex skipped)
+  SelfIntersection first_intersection;  // the first such pair, for messages
+  bool intersection_complete = true;    // false when max_pairs stopped the search early
+  double volume = 0.0;                  // |enclosed volume| (file units^3), only when closed
+  double area = 0.0;                    // file units^2
   UnitGuess units = UnitGuess::kMetres;
 };
 

@@ -15,15 +15,15 @@
 namespace trocar::assets {
 
 struct BuildOptions {
-  std::string dir;                       // holds volume.vti (and defects.vti); outputs go here
-  std::string labels;                    // label table; empty: DIR/labels.csv, else DIR/../labels.csv
-  std::vector<std::string> only;         // build just these structures (names); empty: all
+  std::string dir;                // holds volume.vti (and defects.vti); outputs go here
+  std::string labels;             // label table; empty: DIR/labels.csv, else DIR/../labels.csv
+  std::vector<std::string> only;  // build just these structures (names); empty: all
   std::int64_t target_triangles = 1000;  // per structure (keeps the committed assets small)
   double tet_size = 0.0;                 // m, 0: from the surface
   bool tetrahedralize = true;
-  bool regions = true;                   // derive the named regions (needs the phantom's labels)
+  bool regions = true;  // derive the named regions (needs the phantom's labels)
   std::string gmsh = "gmsh";
-  int texture_size = 128;                // pixels
+  int texture_size = 128;                            // pixels
   std::function<void(const std::string&)> progress;  // one line per structure
 };
 
@@ -35,7 +35,7 @@ struct StructureReport {
   double voxel_volume = 0.0;    // m^3
   double surface_volume = 0.0;  // m^3
   std::int64_t vertices = 0, triangles = 0, tetrahedra = 0;
-  double seconds = 0.0;         // wall time of this structure
+  double seconds = 0.0;  // wall time of this structure
 };
 
 struct BuildReport {

@@ -12,14 +12,14 @@
 namespace trocar::assets {
 
 struct TetOptions {
-  double max_size = 0.0;           // m, largest tet edge Gmsh aims for; 0: from the surface
-  std::string gmsh = "gmsh";       // the program, looked up in PATH
-  int optimize = 1;                // Mesh.Optimize
+  double max_size = 0.0;      // m, largest tet edge Gmsh aims for; 0: from the surface
+  std::string gmsh = "gmsh";  // the program, looked up in PATH
+  int optimize = 1;           // Mesh.Optimize
 };
 
 struct TetResult {
-  VolumeMesh mesh;                 // as read back from the written file
-  double volume = 0.0;             // sum of tet volumes, m^3
+  VolumeMesh mesh;      // as read back from the written file
+  double volume = 0.0;  // sum of tet volumes, m^3
 };
 
 /// Fails, naming `where`, for a surface that cannot bound a solid (open, non-manifold,

@@ -19,12 +19,12 @@ namespace trocar::assets {
 enum class LabelKind { kRigid, kDeformable };
 
 struct Label {
-  std::uint8_t id = 0;       // voxel value, 1..255 (0 is background)
-  std::string name;          // [a-z0-9_]+, unique
+  std::uint8_t id = 0;  // voxel value, 1..255 (0 is background)
+  std::string name;     // [a-z0-9_]+, unique
   LabelKind kind = LabelKind::kRigid;
   std::uint8_t rgb[3] = {0, 0, 0};
-  std::string texture;       // one of texture_names()
-  std::string variant;       // "" for normal anatomy, else the defect variant it belongs to
+  std::string texture;  // one of texture_names()
+  std::string variant;  // "" for normal anatomy, else the defect variant it belongs to
 };
 
 struct LabelTable {

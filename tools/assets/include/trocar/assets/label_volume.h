@@ -22,14 +22,15 @@ inline constexpr double kMaxSpacingMetres = 0.01;
 
 struct LabelVolume {
   int nx = 0, ny = 0, nz = 0;
-  Vec3 origin;                       // m, the centre of voxel (0, 0, 0)
-  Vec3 spacing{0.001, 0.001, 0.001}; // m
-  std::vector<std::uint8_t> labels;  // nx * ny * nz, x fastest
+  Vec3 origin;                        // m, the centre of voxel (0, 0, 0)
+  Vec3 spacing{0.001, 0.001, 0.001};  // m
+  std::vector<std::uint8_t> labels;   // nx * ny * nz, x fastest
 
   std::size_t index(int i, int j, int k) const {
     return static_cast<std::size_t>(i) +
-           static_cast<std::size_t>(nx) * (static_cast<std::size_t>(j) +
-                                           static_cast<std::size_t>(ny) * static_cast<std::size_t>(k));
+           static_cast<std::size_t>(nx) *
+               (static_cast<std::size_t>(j) +
+                static_cast<std::size_t>(ny) * static_cast<std::size_t>(k));
   }
   Vec3 point(int i, int j, int k) const {
     return {origin.x + i * spacing.x, origin.y + j * spacing.y, origin.z + k * spacing.z};
