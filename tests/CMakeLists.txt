@@ -65,6 +65,7 @@ trocar_test_module(scripting LIBS trocar_scripting)
 trocar_test_module(metrics   LIBS trocar_metrics)
 trocar_test_module(session   LIBS trocar_session)
 trocar_test_module(viewer    LIBS trocar_session_viewer)
+trocar_test_module(assets    LIBS trocar_assets)  # the anatomy pipeline (VTK, gmsh)
 
 # fuzz targets for the decoders and the scenario loader, with a corpus run in CTest (own rules:
 # not Catch2, see tests/fuzz/fuzz.cmake and docs/security.md)
@@ -77,7 +78,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/architecture/architecture_tests.cmake)
 # skipped)
 file(GLOB _dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 set(_known engine haptics world fem mesh param validation stress accuracy scripting metrics session viewer
-           fuzz)
+           assets fuzz)
 foreach(_d ${_dirs})
   get_filename_component(_m ${_d} NAME)
   file(GLOB _t ${_d}/*_test.cpp)

@@ -7,7 +7,8 @@ set(_rules
   "engine|trocar/(lua|metrics|session|viewer)/|lua\\.h|lua\\.hpp|sqlite3\\.h|vtk[A-Z]|assimp/"
   "scripting|trocar/(metrics|session|viewer)/|sqlite3\\.h|vtk[A-Z]"
   "metrics|trocar/(lua|session|viewer)/|lua\\.h|vtk[A-Z]"
-  "viewer|trocar/(lua|metrics|session)/|lua\\.h|sqlite3\\.h")
+  "viewer|trocar/(lua|metrics|session)/|lua\\.h|sqlite3\\.h"
+  "tools|trocar/(lua|metrics|session|viewer)/|lua\\.h|sqlite3\\.h")
 set(_bad "")
 foreach(_r ${_rules})
   string(FIND "${_r}" "|" _bar)
