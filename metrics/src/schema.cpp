@@ -1,5 +1,6 @@
-// The session database schema and its migrations. Version N of the schema is what migrations
-// 1..N produce from an empty database; a migration is never edited once released, only appended.
+// The SQLite schema and its migrations. Version N of the schema is what migrations 1..N produce
+// from an empty database; a migration is never edited once released, only appended. The
+// PostgreSQL backend has the same versions in its own dialect (postgres/schema_postgres.cpp).
 // docs/metrics.md describes every table.
 #include <sqlite3.h>
 
@@ -109,6 +110,16 @@ CREATE TABLE perf_counters(
   value REAL NOT NULL
 );
 CREATE INDEX perf_counters_session ON perf_counters(session_id, name, t);
+)sql",
+    // 2 -> 3: a session's identity beyond this file (trocar sync): the station that recorded it
+    // and a random uuid; sessions recorded before get a fresh uuid and an empty station
+    R"sql(
+ALTER TABLE sessions ADD COLUMN station_id TEXT NOT NULL DEFAULT '';
+ALTER TABLE sessions ADD COLUMN session_uuid TEXT;
+UPDATE sessions SET session_uuid = lower(hex(randomblob(4)) || '-' || hex(randomblob(2)) || '-4' ||
+  substr(hex(randomblob(2)), 2) || '-' || substr('89ab', 1 + (abs(random()) % 4), 1) ||
+  substr(hex(randomblob(2)), 2) || '-' || hex(randomblob(6)));
+CREATE UNIQUE INDEX sessions_identity ON sessions(station_id, session_uuid);
 )sql",
 };
 static_assert(sizeof(kMigrations) / sizeof(kMigrations[0]) == kSchemaVersion,

@@ -1,14 +1,21 @@
-// Store: the SQLite session database (schema: docs/metrics.md).
+// Store: the session database (schema: docs/metrics.md), one interface over two backends:
+//  - a SQLite file (the embedded default: one station, one file), store_sqlite.cpp;
+//  - a PostgreSQL server (an institution's many stations, one record), through libpq,
+//    postgres/store_postgres.cpp (docs/institution.md). Chosen by the target string: a libpq URI
+//    (postgresql://...) or key=value connection string selects the server, anything else is a path.
 //
 // One Store is one connection; use it from one thread at a time. Real-time code never calls it:
 // it pushes to a Recorder, whose writer thread owns its own Store. Several Stores (processes or
-// threads) may open the same file: the database runs in WAL mode, so reports read while a session
-// is being written.
+// threads, or stations) may open the same database: SQLite runs in WAL mode and PostgreSQL is
+// MVCC, so reports read while sessions are being written.
 //
-// Opening is careful with files it did not create: a file that is not a SQLite database, a damaged
-// one, or a SQLite database of another application is refused and left untouched; a database
+// Opening is careful with databases it did not create: a file that is not a SQLite database, a
+// damaged one, or a database of another application is refused and left untouched; a database
 // written by a newer Trocar (higher schema version) is refused with a message saying so. An older
 // schema is migrated in place, one version step per transaction.
+//
+// Messages never show a password: path() of a server store is the connection string with its
+// password removed (redact_target).
 #pragma once
 
 #include <cstdint>
@@ -26,8 +33,13 @@ struct sqlite3;
 
 namespace trocar::metrics {
 
-/// The schema version this build writes (PRAGMA user_version).
-constexpr int kSchemaVersion = 2;
+namespace detail {
+class StoreBackend;
+}
+
+/// The schema version this build writes (SQLite: PRAGMA user_version; PostgreSQL: the
+/// trocar_schema table).
+constexpr int kSchemaVersion = 3;
 /// PRAGMA application_id of a Trocar database ("TRCR").
 constexpr std::int32_t kApplicationId = 0x54524352;
 
@@ -43,6 +55,7 @@ struct SessionDef {
   double sample_rate_hz = 1000.0;        // per instrument; the recorder keeps at most this rate
   std::string scoring_rules_json = "{}"; // the rules in effect (scoring.h to_json)
   std::string metric_settings_json = "{}";  // MetricSettings in effect (metrics.h to_json)
+  std::string station;                   // station id; empty = default_station()
 };
 
 /// A session row as read back.
@@ -60,6 +73,8 @@ struct SessionInfo {
   std::string scoring_rules_json, metric_settings_json;
   std::optional<double> score;          // 0-100 when scored
   std::optional<bool> passed;
+  std::string station;                  // station id ("" for sessions recorded before schema 3)
+  std::string uuid;                     // session uuid: (station, uuid) names a session everywhere
 };
 
 /// A stored score (scoring.h ScoreResult plus its JSON detail).
@@ -77,13 +92,52 @@ struct SessionFilter {
   std::optional<std::string> scenario;
 };
 
+/// An engine performance counter as stored (Store::put_counter).
+struct StoredCounter {
+  double t = 0.0;  // s, session time
+  std::string name;
+  double value = 0.0;
+};
+
+/// A sample block exactly as stored (docs/metrics.md: sample blocks), copied unopened by sync.
+struct RawSampleBlock {
+  int instrument = 0;
+  double t0 = 0.0, t1 = 0.0;  // s, first and last sample time
+  std::int64_t count = 0;
+  int format = 0;
+  std::vector<unsigned char> data;
+};
+
+/// Everything stored about one finished session, for copying it between stores (trocar sync).
+struct SessionRecord {
+  SessionInfo info;
+  std::vector<RawSampleBlock> blocks;
+  std::vector<StoredEvent> events;
+  std::vector<StepResult> steps;
+  std::vector<MetricValue> metrics;
+  std::optional<StoredScore> score;
+  std::vector<StoredCounter> counters;
+};
+
+/// True when `target` names a PostgreSQL server: a postgresql:// or postgres:// URI, or a libpq
+/// key=value connection string (its first word is a libpq keyword followed by '='). A file whose
+/// name looks like that is reached as ./name.
+bool is_server_target(const std::string& target);
+/// `target` fit for messages: a connection string without its password (URI user:password@,
+/// password=...), a path unchanged.
+std::string redact_target(const std::string& target);
+/// Replaces every occurrence of the password in `target` found in `text` (libpq's messages).
+std::string redact_message(const std::string& text, const std::string& target);
+/// $TROCAR_STATION if set, else the host name, else "station".
+std::string default_station();
 class Store {
  public:
   enum class Mode { ReadWrite, ReadOnly };
 
-  /// Opens (ReadWrite: creating it and its parent folders if needed) and migrates the database.
-  /// ReadWrite also marks sessions whose writer died (no end, writer process gone) as aborted.
-  static Result<Store> open(const std::string& path, Mode mode = Mode::ReadWrite);
+  /// Opens (ReadWrite: creating a file and its parent folders if needed) and migrates the
+  /// database. ReadWrite also marks sessions whose writer died (no end, writer process or server
+  /// connection gone) as aborted. `target` is a file path or a PostgreSQL connection string.
+  static Result<Store> open(const std::string& target, Mode mode = Mode::ReadWrite);
 
   /// $TROCAR_DB if set, else $XDG_DATA_HOME/trocar/sessions.db, else
   /// $HOME/.local/share/trocar/sessions.db, else ./trocar-sessions.db.
@@ -95,10 +149,13 @@ class Store {
   Store& operator=(const Store&) = delete;
   ~Store();
 
+  /// The file path, or the connection string without its password.
   const std::string& path() const { return path_; }
+  /// "sqlite" or "postgresql".
+  const char* backend() const;
   int schema_version() const;
   /// Number of sessions this open marked aborted.
-  int recovered_sessions() const { return recovered_; }
+  int recovered_sessions() const;
 
   // ---- writing (ReadWrite only) ----
   Result<std::int64_t> begin_session(const SessionDef& def);
@@ -121,34 +178,45 @@ class Store {
   /// Engine performance counters (e.g. step time), keyed by name, at session time t.
   Result<void> put_counter(std::int64_t session, double t, const std::string& name, double value);
   /// Limits the file size in pages (PRAGMA max_page_count): used to test the disk-full path.
+  /// SQLite only (a server has its own quotas): an error on PostgreSQL.
   Result<void> set_max_page_count(std::int64_t pages);
+  /// Copies a finished session from another store, keeping its station and uuid. Returns the new
+  /// id, or nothing when a session with that (station, uuid) is already here (idempotent).
+  Result<std::optional<std::int64_t>> import_session(const SessionRecord& record);
 
   // ---- reading ----
   Result<std::vector<SessionInfo>> sessions(const SessionFilter& filter = {});
   Result<SessionInfo> session(std::int64_t id);
+  /// The id of the session (station, uuid) in this store, if it is here.
+  Result<std::optional<std::int64_t>> find_session(const std::string& station, const std::string& uuid);
   /// All samples of a session in time order (ties: instrument order). For replay and metrics.
   Result<std::vector<ToolSample>> samples(std::int64_t session);
   Result<std::vector<StoredEvent>> events(std::int64_t session);
   Result<std::vector<StepResult>> step_results(std::int64_t session);
   Result<std::vector<MetricValue>> metrics(std::int64_t session);
   Result<std::optional<StoredScore>> score(std::int64_t session);
-  /// Samples, events, steps and duration in the form compute_metrics takes.
+  Result<std::vector<StoredCounter>> counters(std::int64_t session);
+  /// Samples, events, steps and duration in the form compute_metrics takes, read in one snapshot
+  /// (consistent while the session is being written).
   Result<SessionData> session_data(std::int64_t session);
-  /// "ok" or SQLite's list of problems (PRAGMA integrity_check).
+  /// The whole session, raw, in one snapshot (for import_session into another store).
+  Result<SessionRecord> export_session(std::int64_t session);
+  /// "ok" or the list of problems (SQLite: PRAGMA integrity_check; PostgreSQL: sample blocks
+  /// whose size does not match their count, rows without a session).
   Result<std::string> integrity_check();
 
-  /// Raw handle, for tests and for the schema migration code.
-  sqlite3* handle() const { return db_; }
+  /// Raw SQLite handle, for tests and for the schema migration code; nullptr on PostgreSQL.
+  sqlite3* handle() const;
 
  private:
   Store() = default;
-  Result<void> exec(const char* sql, const char* what);
-  Result<void> recover_abandoned();
+  /// Runs `read` inside one read snapshot of the backend.
+  template <typename T, typename F>
+  Result<T> in_snapshot(F&& read);
 
-  sqlite3* db_ = nullptr;
+  std::unique_ptr<detail::StoreBackend> impl_;
   std::string path_;
   Mode mode_ = Mode::ReadWrite;
-  int recovered_ = 0;
 };
 
 /// Applies the schema migrations on a raw connection up to `target` (tests build old databases
