@@ -23,6 +23,7 @@ endif()
 # package; configure fails with the name of the option to turn off when the package is missing.
 option(TROCAR_WITH_LUA "Scripting (Lua 5.4 scenarios) and, with SQLite, the session layer" ON)
 option(TROCAR_WITH_SQLITE "The metrics store (SQLite) and, with Lua, the session layer" ON)
+option(TROCAR_WITH_POSTGRESQL "With SQLite: the metrics store's PostgreSQL backend (libpq)" ON)
 option(TROCAR_WITH_VTK "The viewer (VTK 9): snapshot, run --view, benchmark plots" ON)
 option(TROCAR_WITH_ASSIMP "Surface mesh import (OBJ, STL, PLY, glTF) through assimp" ON)
 option(TROCAR_BUILD_TESTS "Build the Catch2 test suites" ON)

@@ -50,6 +50,12 @@ if(TROCAR_WITH_SQLITE)
   trocar_require(TROCAR_WITH_SQLITE "SQLite 3 (libsqlite3-dev)" SQLite3_FOUND)
 endif()
 
+# the store's server backend lives in the metrics layer, which SQLite switches on
+if(TROCAR_WITH_SQLITE AND TROCAR_WITH_POSTGRESQL)
+  find_package(PostgreSQL QUIET)
+  trocar_require(TROCAR_WITH_POSTGRESQL "libpq (libpq-dev)" PostgreSQL_FOUND)
+endif()
+
 if(TROCAR_WITH_VTK)
   # Debian's VTK 9.1; the components the viewer and the plots use.
   set(TROCAR_VTK_COMPONENTS
