@@ -20,12 +20,13 @@ namespace trocar::app {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: trocar replay SESSION [--db FILE] [--tolerance REL] [--scenario FILE.lua [--data DIR]]\n"
+    "usage: trocar replay SESSION [--db FILE|URL] [--tolerance REL] [--scenario FILE.lua [--data DIR]]\n"
     "\n"
     "  Reads the session's tool samples back in time order, recomputes every built-in metric with\n"
     "  the metric settings stored with the session, and compares with the stored values.\n"
     "  --tolerance REL  relative tolerance (default 1e-6; absolute 1e-9 near zero)\n"
-    "  --db FILE        session database (default: see 'trocar report --help')\n"
+    "  --db FILE|URL    session database, a file or a PostgreSQL connection string\n"
+    "                   (default: see 'trocar report --help')\n"
     "  --scenario FILE  re-run the session through this scenario's physics with the replay device\n"
     "                   (the stored samples drive the instrument) and compare the metrics of that run\n"
     "                   (default tolerance then 1e-3: samples are stored as float32)\n"

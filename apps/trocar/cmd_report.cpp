@@ -24,7 +24,7 @@ ReportValidityFn& report_validity() {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: trocar report [--db FILE] [--trainee NAME] [--session ID] [--format text|json|csv|html] [--out FILE]\n"
+    "usage: trocar report [--db FILE|URL] [--trainee NAME] [--session ID] [--format text|json|csv|html] [--out FILE]\n"
     "       trocar report --validity SCENARIO.lua [--per-group N] [--seed S] [--attempts K] [--threads T]\n"
     "                     [--format text|json|csv] [--out FILE] [--data DIR]\n"
     "\n"
@@ -37,7 +37,10 @@ constexpr const char* kUsage =
     "                 (neither: the cohort, trainees side by side per scenario)\n"
     "  --format F     text (default), json (keys: docs/metrics.md), csv, html (self-contained, SVG plots)\n"
     "  --out FILE     write the report to FILE instead of standard output\n"
-    "  --db FILE      session database (default: $TROCAR_DB, else $XDG_DATA_HOME/trocar/sessions.db,\n"
+    "  --db FILE|URL  session database: a SQLite file, or a PostgreSQL server as a libpq connection\n"
+    "                 string (postgresql://user@host/dbname, or host=... dbname=...; password from\n"
+    "                 ~/.pgpass or PGPASSWORD, never printed; docs/institution.md)\n"
+    "                 (default: $TROCAR_DB, else $XDG_DATA_HOME/trocar/sessions.db,\n"
     "                 else ~/.local/share/trocar/sessions.db)";
 
 int run_report(const std::vector<std::string>& argv) {
@@ -70,9 +73,10 @@ int run_report(const std::vector<std::string>& argv) {
   if (auto t = args.get("--trainee")) req.trainee = *t;
 
   const std::string path = args.get_or("--db", Store::default_path());
+  const bool server = is_server_target(path);
   std::error_code ec;
   // the report never overwrites its input: not the database, nor its journal / WAL files
-  if (auto out = args.get("--out")) {
+  if (auto out = args.get("--out"); out && !server) {
     namespace fs = std::filesystem;
     if (out->empty()) return usage_error("report", "--out needs a file name");
     const auto same = [&](const std::string& a, const std::string& b) {
@@ -87,7 +91,8 @@ int run_report(const std::vector<std::string>& argv) {
         return kExitUsage;
       }
   }
-  if (!std::filesystem::exists(path, ec)) {
+  if (auto out = args.get("--out"); out && out->empty()) return usage_error("report", "--out needs a file name");
+  if (!server && !std::filesystem::exists(path, ec)) {
     std::fprintf(stderr, "trocar report: %s: no session database here (run a session first, or pass --db)\n", path.c_str());
     return kExitFailure;
   }

@@ -7,6 +7,7 @@
 #include "args.h"
 #include "command.h"
 
+#include "trocar/metrics/store.h"
 #include "trocar/session/session.h"
 #include "trocar/session/stop.h"
 #include "trocar/text_escape.h"
@@ -62,7 +63,7 @@ void print_report(const trocar::session::SessionResult& r) {
               h.device_max_force);
   if (r.session_id > 0)
     std::printf("session %lld stored in %s (outcome: %s)\n", static_cast<long long>(r.session_id),
-                r.db_path.c_str(), r.outcome.c_str());
+                trocar::metrics::redact_target(r.db_path).c_str(), r.outcome.c_str());
   else
     std::printf("session not stored\n");
 }
@@ -128,7 +129,7 @@ int run_run(const std::vector<std::string>& argv) {
 
 CommandRegistration reg{"run", "run a scored training session from a scenario",
                         "usage: trocar run SCENARIO.lua [--headless | --view] [--device SPEC] [--trainee NAME]\n"
-                        "                  [--db FILE] [--realtime] [--data DIR] [--seed N] [--attempt K]\n\n"
+                        "                  [--db FILE|URL] [--realtime] [--data DIR] [--seed N] [--attempt K]\n\n"
                         "  --device SPEC   scripted:NAME (a trajectory the scenario ships, e.g.\n"
                         "                  scripted:expert), scripted:FILE.csv, null, plugin:LIB.so\n"
                         "                  (default: the scenario's first trajectory)\n"
@@ -137,8 +138,10 @@ CommandRegistration reg{"run", "run a scored training session from a scenario",
                         "  --seed N        population trainee (with scripted:expert|intermediate|novice)\n"
                         "  --attempt K     that trainee's attempt K (default 0)\n"
                         "  --trainee NAME  stored with the session (default anonymous)\n"
-                        "  --db FILE       session database (default $TROCAR_DB or\n"
-                        "                  ~/.local/share/trocar/sessions.db); 'none' stores nothing\n"
+                        "  --db FILE|URL   session database: a SQLite file or a PostgreSQL connection\n"
+                        "                  string (postgresql://user@host/dbname; see 'trocar report --help')\n"
+                        "                  (default $TROCAR_DB or ~/.local/share/trocar/sessions.db);\n"
+                        "                  'none' stores nothing\n"
                         "  --realtime      pace the run at wall-clock speed with the 1 kHz haptic thread on\n"
                         "                  the device (default: as fast as possible, synchronous)\n"
                         "  --headless      no viewer (the default)\n"

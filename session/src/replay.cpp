@@ -26,7 +26,7 @@ void remove_db(const std::string& path) {
 
 Result<ReplayResult> replay_session(Scenario& scenario, const ReplayOptions& options) {
   const std::string db = options.db_path.empty() ? metrics::Store::default_path() : options.db_path;
-  const std::string what = db + ": session " + std::to_string(options.session_id);
+  const std::string what = metrics::redact_target(db) + ": session " + std::to_string(options.session_id);
   ReplayResult out;
   out.session_id = options.session_id;
 

@@ -254,7 +254,7 @@ Result<SessionResult> run_session(Scenario& scenario, const SessionOptions& opti
     metrics::RecorderSettings rs;
     rs.sample_capacity = 1u << 16;
     auto rec = metrics::Recorder::start(res.db_path, def, rs);
-    if (!rec.ok()) return make_error(res.db_path, "cannot record the session: " + rec.error().message());
+    if (!rec.ok()) return make_error(metrics::redact_target(res.db_path), "cannot record the session: " + rec.error().message());
     recorder = std::move(rec.value());
     res.session_id = recorder->session_id();
   }
@@ -501,7 +501,7 @@ Result<SessionResult> run_session(Scenario& scenario, const SessionOptions& opti
     }
     const auto stats = recorder->stats();
     if (auto r = recorder->finish(res.outcome, res.sim_time, abort_reason); !r.ok())
-      return make_error(res.db_path, "cannot finish the session record: " + r.error().message());
+      return make_error(metrics::redact_target(res.db_path), "cannot finish the session record: " + r.error().message());
     recorder.reset();
     if (stats.samples_dropped > 0)
       say(MessageKind::kWarning, "warning: " + std::to_string(stats.samples_dropped) + " samples were dropped by the recorder");
@@ -517,7 +517,7 @@ Result<SessionResult> run_session(Scenario& scenario, const SessionOptions& opti
       auto st = metrics::Store::open(res.db_path);
       if (!st.ok()) return st.error();
       auto sc = metrics::evaluate_session(st.value(), res.session_id);
-      if (!sc.ok()) return make_error(res.db_path, "cannot score the session: " + sc.error().message());
+      if (!sc.ok()) return make_error(metrics::redact_target(res.db_path), "cannot score the session: " + sc.error().message());
       const metrics::ScoreResult& score = sc.value();
       res.scored = true;
       res.score = score.score;
