@@ -41,11 +41,12 @@ function(trocar_test_module module)
   if(ARG_WHOLE)
     target_link_libraries(${_target} PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,${ARG_WHOLE}>")
   endif()
+  set(TROCAR_MODULE_TEST_PROPERTIES "")  # module.cmake may add CTest properties for every case
   if(EXISTS ${_dir}/module.cmake)
     include(${_dir}/module.cmake)
   endif()
   trocar_warnings(${_target})
-  catch_discover_tests(${_target} TEST_PREFIX "${module}: " PROPERTIES TIMEOUT 600)
+  catch_discover_tests(${_target} TEST_PREFIX "${module}: " PROPERTIES TIMEOUT 600 ${TROCAR_MODULE_TEST_PROPERTIES})
   set_property(GLOBAL APPEND PROPERTY TROCAR_TEST_MODULES ${module})
 endfunction()
 

@@ -5,14 +5,18 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <thread>
 
+#include "backend_target.h"
 #include "temp_dir.h"
 #include "trocar/metrics/recorder.h"
 
 using namespace trocar::metrics;
+using trocar::metrics::test::BackendTarget;
 using trocar::metrics::test::TempDir;
 
 namespace {
@@ -129,8 +133,14 @@ TEST_CASE("a recorder destroyed without finish() ends its session as aborted", "
 
 TEST_CASE("SIGKILL mid-session: the file opens cleanly, at most 250 ms are lost, the session is aborted",
           "[recorder][crash]") {
-  TempDir dir;
-  const std::string path = dir.file("killed.db");
+  // both backends: a SQLite file, and a PostgreSQL server whose writer connection dies with it
+  auto backend = BackendTarget::make(GENERATE(as<std::string>{}, "sqlite", "postgresql"));
+  if (backend.skipped()) {
+    WARN("PostgreSQL: skipped: " << backend.skip);
+    return;
+  }
+  INFO("backend " << backend.backend);
+  const std::string path = backend.target;
   int out[2];
   REQUIRE(::pipe(out) == 0);
   const pid_t pid = ::fork();
@@ -163,6 +173,13 @@ TEST_CASE("SIGKILL mid-session: the file opens cleanly, at most 250 ms are lost,
 
   auto s = Store::open(path);
   REQUIRE(s.ok());
+  // the server notices the closed connection and drops the writer's lock within moments (bounded
+  // wait, 10 s); a SQLite file is recovered by the first open
+  for (int i = 0; i < 200 && backend.backend == "postgresql" && s->recovered_sessions() == 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    s = Store::open(path);
+    REQUIRE(s.ok());
+  }
   CHECK(s->integrity_check().value() == "ok");
   CHECK(s->recovered_sessions() == 1);
   auto sessions = s->sessions();
