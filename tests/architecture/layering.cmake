@@ -4,10 +4,11 @@ cmake_minimum_required(VERSION 3.25)  # policies of the project, also in script 
 # accident (a header found through another target's include path).
 #   folder               may not include
 set(_rules
-  "engine|trocar/(lua|metrics|session|viewer)/|lua\\.h|lua\\.hpp|sqlite3\\.h|vtk[A-Z]|assimp/"
-  "scripting|trocar/(metrics|session|viewer)/|sqlite3\\.h|vtk[A-Z]"
-  "metrics|trocar/(lua|session|viewer)/|lua\\.h|vtk[A-Z]"
-  "viewer|trocar/(lua|metrics|session)/|lua\\.h|sqlite3\\.h")
+  "engine|trocar/(lua|metrics|session|viewer)/|lua\\.h|lua\\.hpp|sqlite3\\.h|libpq|vtk[A-Z]|assimp/"
+  "scripting|trocar/(metrics|session|viewer)/|sqlite3\\.h|libpq|vtk[A-Z]"
+  "metrics|trocar/(lua|session|viewer)/|lua\\.h|libpq|vtk[A-Z]"
+  "session|sqlite3\\.h|libpq"
+  "viewer|trocar/(lua|metrics|session)/|lua\\.h|sqlite3\\.h|libpq")
 set(_bad "")
 foreach(_r ${_rules})
   string(FIND "${_r}" "|" _bar)
@@ -19,9 +20,14 @@ foreach(_r ${_rules})
     if(_folder STREQUAL "engine" AND _f MATCHES "/mesh/src/surface_loader_assimp\\.cpp$")
       continue()  # the one file that is the assimp import (TROCAR_WITH_ASSIMP)
     endif()
+    set(_forbidden_here "${_forbidden}")
+    if(_folder STREQUAL "metrics" AND _f MATCHES "/metrics/src/postgres/[^/]+$")
+      # the PostgreSQL backend, the only files that may use libpq (TROCAR_WITH_POSTGRESQL)
+      string(REPLACE "|libpq" "" _forbidden_here "${_forbidden}")
+    endif()
     file(STRINGS ${_f} _includes REGEX "^#include")
     foreach(_i ${_includes})
-      if(_i MATCHES "${_forbidden}")
+      if(_i MATCHES "${_forbidden_here}")
         file(RELATIVE_PATH _rel ${SRC} ${_f})
         list(APPEND _bad "${_rel}: ${_i}")
       endif()
