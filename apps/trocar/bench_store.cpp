@@ -70,13 +70,16 @@ Result<double> measure(const std::string& target, int writers, double seconds, W
   std::atomic<long long> total{0};
   std::vector<std::string> errors(static_cast<std::size_t>(writers));
   const auto start = Clock::now();
-  const auto deadline = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+  const auto deadline =
+      start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
   std::vector<std::thread> th;
   for (int w = 0; w < writers; ++w)
     th.emplace_back([&, w] {
       auto n = work(stores[static_cast<std::size_t>(w)], w, deadline);
-      if (!n) errors[static_cast<std::size_t>(w)] = n.error().message();
-      else total += *n;
+      if (!n)
+        errors[static_cast<std::size_t>(w)] = n.error().message();
+      else
+        total += *n;
     });
   for (auto& t : th) t.join();
   const double wall = std::chrono::duration<double>(Clock::now() - start).count();
@@ -85,39 +88,43 @@ Result<double> measure(const std::string& target, int writers, double seconds, W
   return static_cast<double>(total.load()) / wall;
 }
 
-Row bench_backend(const std::string& backend, const std::string& target, int writers, double seconds) {
+Row bench_backend(const std::string& backend, const std::string& target, int writers,
+                  double seconds) {
   Row row{backend, writers, 0, 0, ""};
-  auto sessions = measure(target, writers, seconds, [](Store& s, int w, Clock::time_point end) -> Result<long long> {
-    std::vector<ToolSample> buf(kBlock);
-    long long n = 0;
-    while (Clock::now() < end) {
-      auto id = s.begin_session(bench_def(w));
-      if (!id) return id.error();
-      if (auto r = write_batch(s, *id, 0.0, buf); !r) return r.error();
-      if (auto r = s.end_session(*id, "completed", 0.05); !r) return r.error();
-      ++n;
-    }
-    return n;
-  });
+  auto sessions = measure(target, writers, seconds,
+                          [](Store& s, int w, Clock::time_point end) -> Result<long long> {
+                            std::vector<ToolSample> buf(kBlock);
+                            long long n = 0;
+                            while (Clock::now() < end) {
+                              auto id = s.begin_session(bench_def(w));
+                              if (!id) return id.error();
+                              if (auto r = write_batch(s, *id, 0.0, buf); !r) return r.error();
+                              if (auto r = s.end_session(*id, "completed", 0.05); !r)
+                                return r.error();
+                              ++n;
+                            }
+                            return n;
+                          });
   if (!sessions) {
     row.error = sessions.error().message();
     return row;
   }
   row.sessions_per_s = *sessions;
-  auto samples = measure(target, writers, seconds, [](Store& s, int w, Clock::time_point end) -> Result<long long> {
-    std::vector<ToolSample> buf(kBlock);
-    auto id = s.begin_session(bench_def(w));
-    if (!id) return id.error();
-    long long n = 0;
-    double t = 0.0;
-    while (Clock::now() < end) {
-      if (auto r = write_batch(s, *id, t, buf); !r) return r.error();
-      t += 0.05;
-      n += 2 * static_cast<long long>(kBlock);
-    }
-    if (auto r = s.end_session(*id, "completed", t); !r) return r.error();
-    return n;
-  });
+  auto samples = measure(target, writers, seconds,
+                         [](Store& s, int w, Clock::time_point end) -> Result<long long> {
+                           std::vector<ToolSample> buf(kBlock);
+                           auto id = s.begin_session(bench_def(w));
+                           if (!id) return id.error();
+                           long long n = 0;
+                           double t = 0.0;
+                           while (Clock::now() < end) {
+                             if (auto r = write_batch(s, *id, t, buf); !r) return r.error();
+                             t += 0.05;
+                             n += 2 * static_cast<long long>(kBlock);
+                           }
+                           if (auto r = s.end_session(*id, "completed", t); !r) return r.error();
+                           return n;
+                         });
   if (!samples) {
     row.error = samples.error().message();
     return row;
@@ -144,7 +151,8 @@ int run_store(const std::vector<std::string>& args) {
         return 2;
       }
     } else {
-      std::fprintf(stderr, "trocar bench store: unknown or incomplete option '%s'\n", args[i].c_str());
+      std::fprintf(stderr, "trocar bench store: unknown or incomplete option '%s'\n",
+                   args[i].c_str());
       return 2;
     }
   }
@@ -161,7 +169,8 @@ int run_store(const std::vector<std::string>& args) {
   }
   std::vector<Row> rows;
   for (int writers : {1, 16}) {
-    rows.push_back(bench_backend("sqlite", tmpl + "/bench-" + std::to_string(writers) + ".db", writers, seconds));
+    rows.push_back(bench_backend("sqlite", tmpl + "/bench-" + std::to_string(writers) + ".db",
+                                 writers, seconds));
     if (!pg.empty()) rows.push_back(bench_backend("postgresql", pg, writers, seconds));
   }
   fs::remove_all(tmpl, ec);
@@ -174,28 +183,35 @@ int run_store(const std::vector<std::string>& args) {
     const Row& r = rows[i];
     failures += !r.error.empty();
     if (json) {
-      std::printf("  {\"backend\": \"%s\", \"writers\": %d, \"sessions_per_s\": %.1f, \"samples_per_s\": %.0f, "
-                  "\"stations_at_1khz_x2\": %.1f, \"error\": \"%s\"}%s\n",
-                  r.backend.c_str(), r.writers, r.sessions_per_s, r.samples_per_s, r.samples_per_s / 2000.0,
-                  json_escape(r.error).c_str(), i + 1 < rows.size() ? "," : "");
+      std::printf(
+          "  {\"backend\": \"%s\", \"writers\": %d, \"sessions_per_s\": %.1f, \"samples_per_s\": "
+          "%.0f, "
+          "\"stations_at_1khz_x2\": %.1f, \"error\": \"%s\"}%s\n",
+          r.backend.c_str(), r.writers, r.sessions_per_s, r.samples_per_s, r.samples_per_s / 2000.0,
+          json_escape(r.error).c_str(), i + 1 < rows.size() ? "," : "");
     } else if (!r.error.empty()) {
       std::printf("%-10s %2d writers: error: %s\n", r.backend.c_str(), r.writers, r.error.c_str());
     } else {
-      std::printf("%-10s %2d writers: %8.1f sessions/s  %10.0f samples/s  (%.1f two-instrument 1 kHz stations)\n",
-                  r.backend.c_str(), r.writers, r.sessions_per_s, r.samples_per_s, r.samples_per_s / 2000.0);
+      std::printf(
+          "%-10s %2d writers: %8.1f sessions/s  %10.0f samples/s  (%.1f two-instrument 1 kHz "
+          "stations)\n",
+          r.backend.c_str(), r.writers, r.sessions_per_s, r.samples_per_s,
+          r.samples_per_s / 2000.0);
     }
   }
   if (json) std::printf("]\n");
   if (pg.empty() && !json)
-    std::printf("postgresql: not measured (pass --postgres CONNINFO or set TROCAR_BENCH_POSTGRES; "
-                "scripts/pg-test-server starts a scratch server)\n");
+    std::printf(
+        "postgresql: not measured (pass --postgres CONNINFO or set TROCAR_BENCH_POSTGRES; "
+        "scripts/pg-test-server starts a scratch server)\n");
   return failures ? 1 : 0;
 }
 
 bench::BenchmarkRegistration reg{
     {"store", "session store: sessions/s and samples/s per backend, 1 and 16 writers",
      "usage: trocar bench store [--postgres CONNINFO] [--seconds S] [--json]\n"
-     "  SQLite in a temporary file; PostgreSQL when --postgres (or $TROCAR_BENCH_POSTGRES) names a\n"
+     "  SQLite in a temporary file; PostgreSQL when --postgres (or $TROCAR_BENCH_POSTGRES) names "
+     "a\n"
      "  server; it writes sessions of trainees bench-N there, so use a scratch database.\n"
      "  --seconds S  per measurement (default 2; 8 measurements with PostgreSQL)",
      &run_store}};

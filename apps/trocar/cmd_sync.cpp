@@ -24,10 +24,13 @@ constexpr const char* kUsage =
     "\n"
     "  --from FILE    the station's database (opened read-write when possible, so that a session\n"
     "                 of a killed station is first recovered as aborted)\n"
-    "  --to TARGET    the destination: postgresql://user@host/dbname (any libpq connection string;\n"
+    "  --to TARGET    the destination: postgresql://user@host/dbname (any libpq connection "
+    "string;\n"
     "                 password from ~/.pgpass or PGPASSWORD, never printed), or another file\n"
-    "  --json         print {\"copied\", \"already_there\", \"still_running\", \"samples_copied\"}\n"
-    "Exit 0 when every finished session is in the destination, 1 on an error (nothing half-copied).";
+    "  --json         print {\"copied\", \"already_there\", \"still_running\", "
+    "\"samples_copied\"}\n"
+    "Exit 0 when every finished session is in the destination, 1 on an error (nothing "
+    "half-copied).";
 
 int run_sync(const std::vector<std::string>& argv) {
   Args args("sync", {"--json"}, {"--from", "--to"});
@@ -36,7 +39,8 @@ int run_sync(const std::vector<std::string>& argv) {
     std::printf("%s\n", kUsage);
     return kExitOk;
   }
-  if (!args.positional().empty()) return usage_error("sync", "unexpected argument '" + args.positional()[0] + "'");
+  if (!args.positional().empty())
+    return usage_error("sync", "unexpected argument '" + args.positional()[0] + "'");
   const auto from_path = args.get("--from");
   const auto to_path = args.get("--to");
   if (!from_path || from_path->empty()) return usage_error("sync", "--from FILE is required");
@@ -45,7 +49,8 @@ int run_sync(const std::vector<std::string>& argv) {
   if (is_server_target(*from_path) == false) {
     std::error_code ec;
     if (!std::filesystem::exists(*from_path, ec)) {
-      std::fprintf(stderr, "trocar sync: %s: no session database here\n", escape_control(*from_path).c_str());
+      std::fprintf(stderr, "trocar sync: %s: no session database here\n",
+                   escape_control(*from_path).c_str());
       return kExitFailure;
     }
   }
@@ -72,19 +77,23 @@ int run_sync(const std::vector<std::string>& argv) {
     return kExitFailure;
   }
   if (json) {
-    std::printf("{\"from\": \"%s\", \"to\": \"%s\", \"copied\": %d, \"already_there\": %d, \"still_running\": %d, "
-                "\"samples_copied\": %lld}\n",
-                json_escape(from->path()).c_str(), json_escape(to->path()).c_str(), rep->copied, rep->already_there,
-                rep->still_running, static_cast<long long>(rep->samples_copied));
+    std::printf(
+        "{\"from\": \"%s\", \"to\": \"%s\", \"copied\": %d, \"already_there\": %d, "
+        "\"still_running\": %d, "
+        "\"samples_copied\": %lld}\n",
+        json_escape(from->path()).c_str(), json_escape(to->path()).c_str(), rep->copied,
+        rep->already_there, rep->still_running, static_cast<long long>(rep->samples_copied));
   } else {
-    std::printf("%s -> %s: %d copied, %d already there, %d still running (not copied), %lld samples\n",
-                escape_control(from->path()).c_str(), escape_control(to->path()).c_str(), rep->copied,
-                rep->already_there, rep->still_running, static_cast<long long>(rep->samples_copied));
+    std::printf(
+        "%s -> %s: %d copied, %d already there, %d still running (not copied), %lld samples\n",
+        escape_control(from->path()).c_str(), escape_control(to->path()).c_str(), rep->copied,
+        rep->already_there, rep->still_running, static_cast<long long>(rep->samples_copied));
   }
   return kExitOk;
 }
 
-CommandRegistration reg{"sync", "upload a station's sessions to another store (e.g. PostgreSQL)", kUsage, &run_sync};
+CommandRegistration reg{"sync", "upload a station's sessions to another store (e.g. PostgreSQL)",
+                        kUsage, &run_sync};
 
 }  // namespace
 }  // namespace trocar::app

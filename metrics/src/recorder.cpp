@@ -1,4 +1,4 @@
-// Recorder: lock-free queues in front of a batching SQLite writer thread (see recorder.h).
+// Recorder: lock-free queues in front of a batching database writer thread (see recorder.h).
 #include "trocar/metrics/recorder.h"
 
 #include <algorithm>

@@ -49,8 +49,10 @@ using detail::unix_now;
 
 std::string Store::default_path() {
   if (const char* p = std::getenv("TROCAR_DB"); p && *p) return p;
-  if (const char* x = std::getenv("XDG_DATA_HOME"); x && *x) return std::string(x) + "/trocar/sessions.db";
-  if (const char* h = std::getenv("HOME"); h && *h) return std::string(h) + "/.local/share/trocar/sessions.db";
+  if (const char* x = std::getenv("XDG_DATA_HOME"); x && *x)
+    return std::string(x) + "/trocar/sessions.db";
+  if (const char* h = std::getenv("HOME"); h && *h)
+    return std::string(h) + "/.local/share/trocar/sessions.db";
   return "trocar-sessions.db";
 }
 
@@ -70,39 +72,60 @@ Result<Store> Store::open(const std::string& target, Mode mode) {
   Store s;
   s.mode_ = mode;
   s.path_ = redact_target(target);
-  auto b = is_server_target(target) ? detail::open_postgres(target, s.path_, mode) : detail::open_sqlite(target, mode);
+  auto b = is_server_target(target) ? detail::open_postgres(target, s.path_, mode)
+                                    : detail::open_sqlite(target, mode);
   if (!b) return b.error();
   s.impl_ = std::move(*b);
   return s;
 }
 
-const char* Store::backend() const { return impl_->name(); }
-int Store::schema_version() const { return impl_->schema_version(); }
-int Store::recovered_sessions() const { return impl_->recovered_sessions(); }
-sqlite3* Store::handle() const { return impl_->sqlite_handle(); }
+const char* Store::backend() const {
+  return impl_->name();
+}
+int Store::schema_version() const {
+  return impl_->schema_version();
+}
+int Store::recovered_sessions() const {
+  return impl_->recovered_sessions();
+}
+sqlite3* Store::handle() const {
+  return impl_->sqlite_handle();
+}
 
 // ---- writing ----
 
-Result<void> Store::begin_transaction() { return impl_->begin_transaction(); }
-Result<void> Store::commit() { return impl_->commit(); }
-Result<void> Store::rollback() { return impl_->rollback(); }
-Result<void> Store::set_max_page_count(std::int64_t pages) { return impl_->set_max_page_count(pages); }
+Result<void> Store::begin_transaction() {
+  return impl_->begin_transaction();
+}
+Result<void> Store::commit() {
+  return impl_->commit();
+}
+Result<void> Store::rollback() {
+  return impl_->rollback();
+}
+Result<void> Store::set_max_page_count(std::int64_t pages) {
+  return impl_->set_max_page_count(pages);
+}
 
 Result<std::int64_t> Store::begin_session(const SessionDef& def) {
   if (mode_ == Mode::ReadOnly) return make_error(path_, "opened read-only");
   if (def.instruments.size() > static_cast<std::size_t>(kMaxInstruments))
-    return make_error(path_, "at most " + std::to_string(kMaxInstruments) + " instruments per session");
-  return impl_->begin_session(def, def.station.empty() ? default_station() : def.station, detail::new_uuid());
+    return make_error(path_,
+                      "at most " + std::to_string(kMaxInstruments) + " instruments per session");
+  return impl_->begin_session(def, def.station.empty() ? default_station() : def.station,
+                              detail::new_uuid());
 }
 
 Result<void> Store::end_session(std::int64_t session, const std::string& outcome, double duration_s,
                                 const std::string& abort_reason) {
   if (outcome != "completed" && outcome != "failed" && outcome != "aborted")
-    return make_error(path_, "session outcome must be completed, failed or aborted, not '" + outcome + "'");
+    return make_error(
+        path_, "session outcome must be completed, failed or aborted, not '" + outcome + "'");
   return impl_->end_session(session, outcome, duration_s, abort_reason);
 }
 
-Result<void> Store::append_sample_block(std::int64_t session, const ToolSample* samples, std::size_t n) {
+Result<void> Store::append_sample_block(std::int64_t session, const ToolSample* samples,
+                                        std::size_t n) {
   if (n == 0) return {};
   static thread_local RawSampleBlock block;  // the writer thread reuses its buffer every flush
   detail::pack_samples(samples, n, block.data);
@@ -123,7 +146,9 @@ Result<void> Store::append_event(std::int64_t session, const StoredEvent& e) {
   return impl_->append_event(session, e);
 }
 
-Result<void> Store::heartbeat(std::int64_t session, double last_t) { return impl_->heartbeat(session, last_t); }
+Result<void> Store::heartbeat(std::int64_t session, double last_t) {
+  return impl_->heartbeat(session, last_t);
+}
 
 Result<void> Store::put_step_results(std::int64_t session, const std::vector<StepResult>& steps) {
   return impl_->put_step_results(session, steps);
@@ -145,7 +170,8 @@ Result<void> Store::put_score(std::int64_t session, const ScoreResult& r) {
   return impl_->put_score(session, s);
 }
 
-Result<void> Store::put_counter(std::int64_t session, double t, const std::string& name, double value) {
+Result<void> Store::put_counter(std::int64_t session, double t, const std::string& name,
+                                double value) {
   return impl_->put_counter(session, StoredCounter{t, name, value});
 }
 
@@ -153,11 +179,14 @@ Result<std::optional<std::int64_t>> Store::import_session(const SessionRecord& r
   using Id = std::optional<std::int64_t>;
   if (mode_ == Mode::ReadOnly) return make_error(path_, "opened read-only");
   const SessionInfo& in = rec.info;
-  if (in.uuid.empty()) return make_error(path_, "cannot import session " + std::to_string(in.id) + ": it has no uuid");
+  if (in.uuid.empty())
+    return make_error(path_, "cannot import session " + std::to_string(in.id) + ": it has no uuid");
   if (in.outcome == "running")
-    return make_error(path_, "cannot import session " + std::to_string(in.id) + ": it is still running");
+    return make_error(path_,
+                      "cannot import session " + std::to_string(in.id) + ": it is still running");
   if (in.instruments.size() > static_cast<std::size_t>(kMaxInstruments))
-    return make_error(path_, "at most " + std::to_string(kMaxInstruments) + " instruments per session");
+    return make_error(path_,
+                      "at most " + std::to_string(kMaxInstruments) + " instruments per session");
   if (auto r = impl_->begin_transaction(); !r) return r.error();
   auto body = [&]() -> Result<Id> {
     auto id = impl_->insert_imported(in);
@@ -191,9 +220,14 @@ Result<T> Store::in_snapshot(F&& read) {
   return out;
 }
 
-Result<std::vector<SessionInfo>> Store::sessions(const SessionFilter& f) { return impl_->sessions(f); }
-Result<SessionInfo> Store::session(std::int64_t id) { return impl_->session(id); }
-Result<std::optional<std::int64_t>> Store::find_session(const std::string& station, const std::string& uuid) {
+Result<std::vector<SessionInfo>> Store::sessions(const SessionFilter& f) {
+  return impl_->sessions(f);
+}
+Result<SessionInfo> Store::session(std::int64_t id) {
+  return impl_->session(id);
+}
+Result<std::optional<std::int64_t>> Store::find_session(const std::string& station,
+                                                        const std::string& uuid) {
   return impl_->find_session(station, uuid);
 }
 
@@ -203,9 +237,12 @@ Result<std::vector<ToolSample>> Store::samples(std::int64_t session) {
   std::vector<ToolSample> out;
   for (const auto& b : *blocks) {
     if (b.format != 1 && b.format != detail::kSampleFormat)
-      return make_error(path_, "session " + std::to_string(session) + ": unknown sample block format " + std::to_string(b.format));
-    if (!detail::unpack_samples(b.format, b.data.data(), b.data.size(), b.count, b.t0, b.instrument, out))
-      return make_error(path_, "session " + std::to_string(session) + ": a sample block has the wrong size");
+      return make_error(path_, "session " + std::to_string(session) +
+                                   ": unknown sample block format " + std::to_string(b.format));
+    if (!detail::unpack_samples(b.format, b.data.data(), b.data.size(), b.count, b.t0, b.instrument,
+                                out))
+      return make_error(
+          path_, "session " + std::to_string(session) + ": a sample block has the wrong size");
   }
   // blocks of different instruments overlap in time: order the samples globally
   std::stable_sort(out.begin(), out.end(), [](const ToolSample& a, const ToolSample& b) {
@@ -214,12 +251,24 @@ Result<std::vector<ToolSample>> Store::samples(std::int64_t session) {
   return out;
 }
 
-Result<std::vector<StoredEvent>> Store::events(std::int64_t session) { return impl_->events(session); }
-Result<std::vector<StepResult>> Store::step_results(std::int64_t session) { return impl_->step_results(session); }
-Result<std::vector<MetricValue>> Store::metrics(std::int64_t session) { return impl_->metrics(session); }
-Result<std::optional<StoredScore>> Store::score(std::int64_t session) { return impl_->score(session); }
-Result<std::vector<StoredCounter>> Store::counters(std::int64_t session) { return impl_->counters(session); }
-Result<std::string> Store::integrity_check() { return impl_->integrity_check(); }
+Result<std::vector<StoredEvent>> Store::events(std::int64_t session) {
+  return impl_->events(session);
+}
+Result<std::vector<StepResult>> Store::step_results(std::int64_t session) {
+  return impl_->step_results(session);
+}
+Result<std::vector<MetricValue>> Store::metrics(std::int64_t session) {
+  return impl_->metrics(session);
+}
+Result<std::optional<StoredScore>> Store::score(std::int64_t session) {
+  return impl_->score(session);
+}
+Result<std::vector<StoredCounter>> Store::counters(std::int64_t session) {
+  return impl_->counters(session);
+}
+Result<std::string> Store::integrity_check() {
+  return impl_->integrity_check();
+}
 
 Result<SessionData> Store::session_data(std::int64_t session) {
   return in_snapshot<SessionData>([&]() -> Result<SessionData> {
@@ -231,7 +280,8 @@ Result<SessionData> Store::session_data(std::int64_t session) {
     auto s = samples(session);
     if (!s) return s.error();
     d.samples = std::move(*s);
-    for (const auto& x : d.samples) d.instrument_count = std::max(d.instrument_count, x.instrument + 1);
+    for (const auto& x : d.samples)
+      d.instrument_count = std::max(d.instrument_count, x.instrument + 1);
     auto e = events(session);
     if (!e) return e.error();
     d.events = std::move(*e);

@@ -1,8 +1,8 @@
 // Which backend a --db string names, and how it is shown in messages (never with its password).
 // Pure string work, so the build without PostgreSQL recognises (and refuses clearly) a server.
 #include <algorithm>
-#include <optional>
 #include <cctype>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -12,22 +12,56 @@ namespace trocar::metrics {
 
 namespace {
 
-bool starts_with(const std::string& s, const char* prefix) { return s.rfind(prefix, 0) == 0; }
+bool starts_with(const std::string& s, const char* prefix) {
+  return s.rfind(prefix, 0) == 0;
+}
 
-bool is_uri(const std::string& t) { return starts_with(t, "postgresql://") || starts_with(t, "postgres://"); }
+bool is_uri(const std::string& t) {
+  return starts_with(t, "postgresql://") || starts_with(t, "postgres://");
+}
 
 // the connection keywords of libpq 15 (its documentation, "Parameter Key Words")
-const char* const kKeywords[] = {
-    "host", "hostaddr", "port", "dbname", "user", "password", "passfile", "channel_binding",
-    "connect_timeout", "client_encoding", "options", "application_name", "fallback_application_name",
-    "keepalives", "keepalives_idle", "keepalives_interval", "keepalives_count", "tcp_user_timeout",
-    "replication", "gssencmode", "sslmode", "requiressl", "sslcompression", "sslcert", "sslkey",
-    "sslpassword", "sslrootcert", "sslcrl", "sslcrldir", "sslsni", "requirepeer",
-    "ssl_min_protocol_version", "ssl_max_protocol_version", "krbsrvname", "gsslib", "service",
-    "target_session_attrs"};
+const char* const kKeywords[] = {"host",
+                                 "hostaddr",
+                                 "port",
+                                 "dbname",
+                                 "user",
+                                 "password",
+                                 "passfile",
+                                 "channel_binding",
+                                 "connect_timeout",
+                                 "client_encoding",
+                                 "options",
+                                 "application_name",
+                                 "fallback_application_name",
+                                 "keepalives",
+                                 "keepalives_idle",
+                                 "keepalives_interval",
+                                 "keepalives_count",
+                                 "tcp_user_timeout",
+                                 "replication",
+                                 "gssencmode",
+                                 "sslmode",
+                                 "requiressl",
+                                 "sslcompression",
+                                 "sslcert",
+                                 "sslkey",
+                                 "sslpassword",
+                                 "sslrootcert",
+                                 "sslcrl",
+                                 "sslcrldir",
+                                 "sslsni",
+                                 "requirepeer",
+                                 "ssl_min_protocol_version",
+                                 "ssl_max_protocol_version",
+                                 "krbsrvname",
+                                 "gsslib",
+                                 "service",
+                                 "target_session_attrs"};
 
 // [begin, end) of every value of `key` in a key=value string (values may be 'quoted')
-std::vector<std::pair<std::size_t, std::size_t>> kv_values(const std::string& t, const std::string& key) {
+std::vector<std::pair<std::size_t, std::size_t>> kv_values(const std::string& t,
+                                                           const std::string& key) {
   std::vector<std::pair<std::size_t, std::size_t>> out;
   std::size_t i = 0;
   while (i < t.size()) {
@@ -52,7 +86,8 @@ std::vector<std::pair<std::size_t, std::size_t>> kv_values(const std::string& t,
       if (k == key) out.emplace_back(v0, clean ? std::min(i, t.size()) : t.size());
       if (i < t.size()) ++i;
     } else {
-      while (i < t.size() && !std::isspace(static_cast<unsigned char>(t[i]))) i += (t[i] == '\\' && i + 1 < t.size()) ? 2 : 1;
+      while (i < t.size() && !std::isspace(static_cast<unsigned char>(t[i])))
+        i += (t[i] == '\\' && i + 1 < t.size()) ? 2 : 1;
       if (k == key) out.emplace_back(v0, std::min(i, t.size()));
     }
   }

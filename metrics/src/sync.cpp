@@ -4,7 +4,8 @@
 
 namespace trocar::metrics {
 
-Result<SyncReport> sync_sessions(Store& from, Store& to, const std::function<void(const std::string&)>& progress) {
+Result<SyncReport> sync_sessions(Store& from, Store& to,
+                                 const std::function<void(const std::string&)>& progress) {
   SyncReport rep;
   auto list = from.sessions();
   if (!list) return list.error();
@@ -12,7 +13,8 @@ Result<SyncReport> sync_sessions(Store& from, Store& to, const std::function<voi
     if (progress) progress(line);
   };
   for (const SessionInfo& s : *list) {
-    const std::string name = "session " + std::to_string(s.id) + " (" + s.trainee + ", " + s.scenario + ")";
+    const std::string name =
+        "session " + std::to_string(s.id) + " (" + s.trainee + ", " + s.scenario + ")";
     if (s.outcome == "running") {
       ++rep.still_running;
       say(name + ": still running, not copied");

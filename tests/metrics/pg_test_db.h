@@ -33,7 +33,8 @@ inline std::string pg_exec(const std::string& conninfo, const std::string& sql) 
     err = PQerrorMessage(c);
   } else {
     PGresult* r = PQexec(c, sql.c_str());
-    if (PQresultStatus(r) != PGRES_COMMAND_OK && PQresultStatus(r) != PGRES_TUPLES_OK) err = PQresultErrorMessage(r);
+    if (PQresultStatus(r) != PGRES_COMMAND_OK && PQresultStatus(r) != PGRES_TUPLES_OK)
+      err = PQresultErrorMessage(r);
     PQclear(r);
   }
   PQfinish(c);
@@ -62,7 +63,8 @@ inline std::string read_state(const std::string& file, std::string& why) {
     if (line.rfind("absent: ", 0) == 0) why = line.substr(8);
     if (line.rfind("conninfo ", 0) == 0) conninfo = line.substr(9);
   }
-  if (conninfo.empty() && why.empty()) why = "the test server's state file " + file + " has no connection string";
+  if (conninfo.empty() && why.empty())
+    why = "the test server's state file " + file + " has no connection string";
   return conninfo;
 }
 
@@ -73,14 +75,17 @@ inline std::string own_server(std::string& why) {
   if (!started) {
     started = true;
     state = "/tmp/trocar-pg-test-" + std::to_string(::getpid()) + ".state";
-    const std::string cmd = std::string("'") + TROCAR_SOURCE_DIR + "/scripts/pg-test-server' start '" + state + "' >/dev/null";
+    const std::string cmd = std::string("'") + TROCAR_SOURCE_DIR +
+                            "/scripts/pg-test-server' start '" + state + "' >/dev/null";
     if (std::system(cmd.c_str()) != 0) {
       reason = "scripts/pg-test-server could not start a server";
     } else {
       conninfo = read_state(state, reason);
       std::atexit([] {
-        const std::string stop = std::string("'") + TROCAR_SOURCE_DIR + "/scripts/pg-test-server' stop '" + state + "'";
-        if (std::system(stop.c_str()) != 0) std::fprintf(stderr, "could not stop the test server\n");
+        const std::string stop =
+            std::string("'") + TROCAR_SOURCE_DIR + "/scripts/pg-test-server' stop '" + state + "'";
+        if (std::system(stop.c_str()) != 0)
+          std::fprintf(stderr, "could not stop the test server\n");
       });
     }
   }
@@ -92,7 +97,8 @@ inline std::string own_server(std::string& why) {
 
 /// The server's connection string (to its "postgres" database), or "" with `why` set.
 inline std::string pg_server(std::string& why) {
-  if (const char* s = std::getenv("TROCAR_TEST_PG_STATE"); s && *s) return detail::read_state(s, why);
+  if (const char* s = std::getenv("TROCAR_TEST_PG_STATE"); s && *s)
+    return detail::read_state(s, why);
   return detail::own_server(why);
 }
 
@@ -113,13 +119,17 @@ class PgTestDb {
     db.conninfo_ = server + " dbname=" + db.name_;
     return db;
   }
-  PgTestDb(PgTestDb&& o) noexcept : server_(std::move(o.server_)), name_(std::move(o.name_)), conninfo_(std::move(o.conninfo_)) {
+  PgTestDb(PgTestDb&& o) noexcept
+      : server_(std::move(o.server_)),
+        name_(std::move(o.name_)),
+        conninfo_(std::move(o.conninfo_)) {
     o.name_.clear();
   }
   PgTestDb& operator=(PgTestDb&&) = delete;
   PgTestDb(const PgTestDb&) = delete;
   ~PgTestDb() {
-    if (!name_.empty()) (void)pg_exec(server_, "DROP DATABASE IF EXISTS " + name_ + " WITH (FORCE)");
+    if (!name_.empty())
+      (void)pg_exec(server_, "DROP DATABASE IF EXISTS " + name_ + " WITH (FORCE)");
   }
   /// libpq key=value connection string of this database.
   const std::string& conninfo() const { return conninfo_; }

@@ -23,11 +23,14 @@ using trocar::metrics::test::PgTestDb;
 
 namespace {
 
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
 
 }  // namespace
 
-TEST_CASE("postgresql: server targets are recognised and shown without their password", "[store][postgresql]") {
+TEST_CASE("postgresql: server targets are recognised and shown without their password",
+          "[store][postgresql]") {
   CHECK(is_server_target("postgresql://alice@db.example.org/trocar"));
   CHECK(is_server_target("postgres://db/trocar"));
   CHECK(is_server_target("host=/tmp port=5432 dbname=trocar"));
@@ -41,53 +44,67 @@ TEST_CASE("postgresql: server targets are recognised and shown without their pas
         "postgresql://alice:***@db.example.org:5433/trocar?sslmode=verify-full");
   CHECK(redact_target("postgresql://db/trocar?user=bob&password=s3cr3t&sslmode=require") ==
         "postgresql://db/trocar?user=bob&password=***&sslmode=require");
-  CHECK(redact_target("host=db password=s3cr3t dbname=trocar") == "host=db password=*** dbname=trocar");
-  CHECK(redact_target(R"(host=db password = 'it\'s s3cr3t' sslpassword=k3y)") == "host=db password = '***' sslpassword=***");
+  CHECK(redact_target("host=db password=s3cr3t dbname=trocar") ==
+        "host=db password=*** dbname=trocar");
+  CHECK(redact_target(R"(host=db password = 'it\'s s3cr3t' sslpassword=k3y)") ==
+        "host=db password = '***' sslpassword=***");
   // malformed (libpq refuses it): everything after the password's start is hidden
   CHECK(redact_target("host=db password = 'it''s s3cr3t' port=1") == "host=db password = '***");
   CHECK(redact_target("host=db password='s3cr3t") == "host=db password='***");
   CHECK(redact_target("postgresql://alice@db/trocar") == "postgresql://alice@db/trocar");
   CHECK(redact_target("sessions.db") == "sessions.db");
-  CHECK(redact_message("auth failed for s3cr3t and s3cr3t", "host=db password=s3cr3t") == "auth failed for *** and ***");
+  CHECK(redact_message("auth failed for s3cr3t and s3cr3t", "host=db password=s3cr3t") ==
+        "auth failed for *** and ***");
 }
 
-TEST_CASE("postgresql: a bad connection string or an unreachable server is a clear error without the password",
-          "[store][postgresql]") {
+TEST_CASE(
+    "postgresql: a bad connection string or an unreachable server is a clear error without the "
+    "password",
+    "[store][postgresql]") {
   auto bad = Store::open("postgresql://alice:s3cr3t@db/trocar?bogus_option=1");
   REQUIRE_FALSE(bad.ok());
-  CHECK(contains(bad.error().message(), "invalid PostgreSQL connection string"));
   CHECK_FALSE(contains(bad.error().message(), "s3cr3t"));
+#if !TROCAR_TEST_POSTGRESQL
+  // a build without the backend still knows a server when it sees one, and says what is missing
+  CHECK(contains(bad.error().message(), "built without PostgreSQL"));
+  CHECK(contains(bad.error().message(), "TROCAR_WITH_POSTGRESQL"));
+  return;
+#endif
+  CHECK(contains(bad.error().message(), "invalid PostgreSQL connection string"));
 
   auto quote = Store::open("host=db password='s3cr3t");
   REQUIRE_FALSE(quote.ok());
   CHECK_FALSE(contains(quote.error().message(), "s3cr3t"));
 
   trocar::metrics::test::TempDir dir;  // a socket folder with no server in it
-  auto gone = Store::open("host=" + dir.path() + " port=5432 user=alice password=s3cr3t dbname=trocar connect_timeout=2");
+  auto gone = Store::open("host=" + dir.path() +
+                          " port=5432 user=alice password=s3cr3t dbname=trocar connect_timeout=2");
   REQUIRE_FALSE(gone.ok());
   INFO(gone.error().message());
   CHECK(contains(gone.error().message(), "cannot connect to the PostgreSQL server"));
   CHECK_FALSE(contains(gone.error().message(), "s3cr3t"));
   CHECK(contains(gone.error().message(), "password=***"));
-  auto ro = Store::open("host=" + dir.path() + " dbname=trocar connect_timeout=2", Store::Mode::ReadOnly);
+  auto ro =
+      Store::open("host=" + dir.path() + " dbname=trocar connect_timeout=2", Store::Mode::ReadOnly);
   CHECK_FALSE(ro.ok());
 }
 
 #if TROCAR_TEST_POSTGRESQL
 
-#define TROCAR_PG_DB(db)                              \
-  std::string why_##db;                               \
-  auto db = PgTestDb::create(why_##db);               \
-  if (!db) {                                          \
-    WARN("PostgreSQL: skipped: " << why_##db);        \
-    return;                                           \
+#define TROCAR_PG_DB(db)                       \
+  std::string why_##db;                        \
+  auto db = PgTestDb::create(why_##db);        \
+  if (!db) {                                   \
+    WARN("PostgreSQL: skipped: " << why_##db); \
+    return;                                    \
   }
 
 using trocar::metrics::test::pg_exec;
 using trocar::metrics::test::pg_scalar;
 
-TEST_CASE("postgresql: a missing database, a foreign one and an empty one are refused and left alone",
-          "[store][postgresql]") {
+TEST_CASE(
+    "postgresql: a missing database, a foreign one and an empty one are refused and left alone",
+    "[store][postgresql]") {
   TROCAR_PG_DB(db);
   auto missing = Store::open(db->server() + " dbname=" + db->name() + "_absent password=s3cr3t");
   REQUIRE_FALSE(missing.ok());
@@ -98,28 +115,35 @@ TEST_CASE("postgresql: a missing database, a foreign one and an empty one are re
   REQUIRE_FALSE(empty.ok());
   CHECK(contains(empty.error().message(), "empty database"));
 
-  REQUIRE(pg_exec(db->conninfo(), "CREATE TABLE invoices(id integer); INSERT INTO invoices VALUES (1)").empty());
+  REQUIRE(
+      pg_exec(db->conninfo(), "CREATE TABLE invoices(id integer); INSERT INTO invoices VALUES (1)")
+          .empty());
   auto foreign = Store::open(db->conninfo());
   REQUIRE_FALSE(foreign.ok());
   CHECK(contains(foreign.error().message(), "not a Trocar session database"));
-  CHECK(pg_scalar(db->conninfo(), "SELECT count(*) FROM pg_tables WHERE schemaname = 'public'") == "1");
+  CHECK(pg_scalar(db->conninfo(), "SELECT count(*) FROM pg_tables WHERE schemaname = 'public'") ==
+        "1");
   CHECK(pg_scalar(db->conninfo(), "SELECT id FROM invoices") == "1");
 }
 
-TEST_CASE("postgresql: eight stations opening a new database at once migrate it once", "[store][postgresql]") {
+TEST_CASE("postgresql: eight stations opening a new database at once migrate it once",
+          "[store][postgresql]") {
   TROCAR_PG_DB(db);
   std::vector<std::thread> th;
   std::vector<std::string> errors(8);
   for (int i = 0; i < 8; ++i)
     th.emplace_back([&, i] {
       auto s = Store::open(db->conninfo());
-      if (!s) errors[static_cast<std::size_t>(i)] = s.error().message();
-      else if (s->schema_version() != kSchemaVersion) errors[static_cast<std::size_t>(i)] = "wrong version";
+      if (!s)
+        errors[static_cast<std::size_t>(i)] = s.error().message();
+      else if (s->schema_version() != kSchemaVersion)
+        errors[static_cast<std::size_t>(i)] = "wrong version";
     });
   for (auto& t : th) t.join();
   for (const auto& e : errors) CHECK(e.empty());
   CHECK(pg_scalar(db->conninfo(), "SELECT count(*) FROM trocar_schema") == "1");
-  CHECK(pg_scalar(db->conninfo(), "SELECT version FROM trocar_schema") == std::to_string(kSchemaVersion));
+  CHECK(pg_scalar(db->conninfo(), "SELECT version FROM trocar_schema") ==
+        std::to_string(kSchemaVersion));
 }
 
 namespace {
@@ -149,12 +173,16 @@ std::vector<std::string> documented_role_statements() {
   return out;
 }
 
-std::string as_role(const PgTestDb& db, const std::string& role) { return db.conninfo() + " user=" + role; }
+std::string as_role(const PgTestDb& db, const std::string& role) {
+  return db.conninfo() + " user=" + role;
+}
 
 }  // namespace
 
-TEST_CASE("postgresql: with the roles of docs/institution.md trainees see their own sessions, educators their cohort",
-          "[store][postgresql][access]") {
+TEST_CASE(
+    "postgresql: with the roles of docs/institution.md trainees see their own sessions, educators "
+    "their cohort",
+    "[store][postgresql][access]") {
   TROCAR_PG_DB(db);
   // the owner creates the schema (the first open), then an administrator runs the documented SQL
   REQUIRE(Store::open(db->conninfo()).ok());
@@ -232,7 +260,7 @@ int run(const std::string& cmd, std::string& out) {
 
 }  // namespace
 
-TEST_CASE("postgresql: trocar sync uploads a station's file once; trocar report reads the server",
+TEST_CASE("postgresql: trocar sync uploads a station's file once, and trocar report reads the server",
           "[store][postgresql][cli]") {
   const std::string trocar = std::string(TROCAR_BINARY_DIR) + "/apps/trocar";
   if (!std::filesystem::exists(trocar)) {
@@ -259,10 +287,12 @@ TEST_CASE("postgresql: trocar sync uploads a station's file once; trocar report 
   REQUIRE(run("TROCAR_DB='" + target + "' " + trocar + " report --format json 2>&1", out) == 0);
   CHECK(contains(out, "\"trainee\": \"alice\""));
   CHECK_FALSE(contains(out, "s3cr3t"));
-  CHECK(run(trocar + " report --db 'postgresql://u:s3cr3t@/nodb?host=" + dir.path() + "' 2>&1", out) == 1);
+  CHECK(run(trocar + " report --db 'postgresql://u:s3cr3t@/nodb?host=" + dir.path() + "' 2>&1",
+            out) == 1);
   CHECK(contains(out, "cannot connect"));
   CHECK_FALSE(contains(out, "s3cr3t"));
-  CHECK(run(trocar + " sync --from " + dir.file("absent.db") + " --to '" + target + "' 2>&1", out) == 1);
+  CHECK(run(trocar + " sync --from " + dir.file("absent.db") + " --to '" + target + "' 2>&1",
+            out) == 1);
   CHECK_FALSE(std::filesystem::exists(dir.file("absent.db")));
 }
 

@@ -3,8 +3,8 @@
 // import (trocar sync) idempotence, and 16 concurrent 1 kHz recorders with a reader checking
 // snapshot consistency while they write. SQLite-only behaviour (file refusals, WAL, page size,
 // disk full) stays in store_test.cpp; server-only behaviour in postgres_test.cpp.
-#include <catch2/catch.hpp>
 #include <sqlite3.h>
+#include <catch2/catch.hpp>
 
 #include <atomic>
 #include <chrono>
@@ -23,12 +23,12 @@
 using namespace trocar::metrics;
 using trocar::metrics::test::BackendTarget;
 
-#define TROCAR_BACKEND(t)                                                           \
+#define TROCAR_BACKEND(t)                                                            \
   auto t = BackendTarget::make(GENERATE(as<std::string>{}, "sqlite", "postgresql")); \
-  if (t.skipped()) {                                                                \
-    WARN("PostgreSQL: skipped: " << t.skip);                                        \
-    return;                                                                         \
-  }                                                                                 \
+  if (t.skipped()) {                                                                 \
+    WARN("PostgreSQL: skipped: " << t.skip);                                         \
+    return;                                                                          \
+  }                                                                                  \
   INFO("backend " << t.backend)
 
 namespace {
@@ -64,16 +64,19 @@ ToolSample sample(double t, int instrument) {
 
 bool same(const ToolSample& a, const ToolSample& b) {
   // the time is stored as float32 offset from the block's first sample (sample_codec.h)
-  return std::abs(a.t - b.t) < 1e-6 && a.instrument == b.instrument && std::memcmp(a.pos, b.pos, sizeof a.pos) == 0 &&
-         std::memcmp(a.quat, b.quat, sizeof a.quat) == 0 && std::memcmp(a.vel, b.vel, sizeof a.vel) == 0 &&
+  return std::abs(a.t - b.t) < 1e-6 && a.instrument == b.instrument &&
+         std::memcmp(a.pos, b.pos, sizeof a.pos) == 0 &&
+         std::memcmp(a.quat, b.quat, sizeof a.quat) == 0 &&
+         std::memcmp(a.vel, b.vel, sizeof a.vel) == 0 &&
          std::memcmp(a.force, b.force, sizeof a.force) == 0 &&
-         std::memcmp(a.device_force, b.device_force, sizeof a.device_force) == 0 && a.jaw == b.jaw &&
-         a.buttons == b.buttons;
+         std::memcmp(a.device_force, b.device_force, sizeof a.device_force) == 0 &&
+         a.jaw == b.jaw && a.buttons == b.buttons;
 }
 
 }  // namespace
 
-TEST_CASE("store backends: a new database is created at the current schema version, and reopens", "[store][backends]") {
+TEST_CASE("store backends: a new database is created at the current schema version, and reopens",
+          "[store][backends]") {
   TROCAR_BACKEND(t);
   {
     auto s = Store::open(t.target);
@@ -91,11 +94,13 @@ TEST_CASE("store backends: a new database is created at the current schema versi
   CHECK_FALSE(ro->begin_session(def_for("x")).ok());
 }
 
-TEST_CASE("store backends: every kind of record comes back exactly as written", "[store][backends]") {
+TEST_CASE("store backends: every kind of record comes back exactly as written",
+          "[store][backends]") {
   TROCAR_BACKEND(t);
   auto s = Store::open(t.target);
   REQUIRE(s.ok());
-  const double before = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  const double before =
+      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
   auto id = s->begin_session(def_for("alice"));
   REQUIRE(id.ok());
   auto other = s->begin_session(def_for("bob", "suture"));
@@ -109,12 +114,16 @@ TEST_CASE("store backends: every kind of record comes back exactly as written", 
     REQUIRE(s->append_sample_block(*id, block.data(), block.size()).ok());
     written.insert(written.end(), block.begin(), block.end());
   }
-  REQUIRE(s->append_event(*id, {0.004, "grasp", R"({"tissue":"peritoneum","note":"it's \"quoted\" ✓"})"}).ok());
+  REQUIRE(s->append_event(*id,
+                          {0.004, "grasp", R"({"tissue":"peritoneum","note":"it's \"quoted\" ✓"})"})
+              .ok());
   REQUIRE(s->append_event(*id, {0.002, "tear", ""}).ok());
   REQUIRE(s->heartbeat(*id, 0.009 + 1.0 / 3.0).ok());
   REQUIRE(s->commit().ok());
-  REQUIRE(s->put_step_results(*id, {{"expose", 0.0, 0.1, true, 1}, {"dissect", 0.1, 0.3, false, 2}}).ok());
-  MetricValue a{"path_length", 0, 0.125, "m", "builtin"}, b{"force_peak", -1, std::nan(""), "N", "builtin"};
+  REQUIRE(s->put_step_results(*id, {{"expose", 0.0, 0.1, true, 1}, {"dissect", 0.1, 0.3, false, 2}})
+              .ok());
+  MetricValue a{"path_length", 0, 0.125, "m", "builtin"},
+      b{"force_peak", -1, std::nan(""), "N", "builtin"};
   MetricValue c{"mesh_overlap", -1, 0.031, "m", "scenario"};
   REQUIRE(s->put_metrics(*id, {a, b, c}).ok());
   a.value = 0.5;  // replacing a value moves it last, on both backends (SQLite's INSERT OR REPLACE)
@@ -213,11 +222,14 @@ TEST_CASE("store backends: a database of a newer schema version is refused", "[s
     REQUIRE(s.ok());
     REQUIRE(s->begin_session(def_for("alice")).ok());
     if (t.backend == "sqlite") {
-      REQUIRE(sqlite3_exec(s->handle(), "PRAGMA user_version = 99", nullptr, nullptr, nullptr) == SQLITE_OK);
+      REQUIRE(sqlite3_exec(s->handle(), "PRAGMA user_version = 99", nullptr, nullptr, nullptr) ==
+              SQLITE_OK);
     }
   }
 #if TROCAR_TEST_POSTGRESQL
-  if (t.backend == "postgresql") REQUIRE(trocar::metrics::test::pg_exec(t.target, "UPDATE trocar_schema SET version = 99").empty());
+  if (t.backend == "postgresql")
+    REQUIRE(
+        trocar::metrics::test::pg_exec(t.target, "UPDATE trocar_schema SET version = 99").empty());
 #endif
   for (auto mode : {Store::Mode::ReadWrite, Store::Mode::ReadOnly}) {
     auto s = Store::open(t.target, mode);
@@ -226,7 +238,8 @@ TEST_CASE("store backends: a database of a newer schema version is refused", "[s
   }
 }
 
-TEST_CASE("store backends: sync copies finished sessions once, whole and unchanged", "[store][backends][sync]") {
+TEST_CASE("store backends: sync copies finished sessions once, whole and unchanged",
+          "[store][backends][sync]") {
   TROCAR_BACKEND(t);
   trocar::metrics::test::TempDir dir;
   const std::string station_db = dir.file("station.db");
@@ -247,7 +260,8 @@ TEST_CASE("store backends: sync copies finished sessions once, whole and unchang
   CHECK(rep->copied == 2);
   CHECK(rep->already_there == 0);
   CHECK(rep->still_running == 1);
-  CHECK(rep->samples_copied == static_cast<std::int64_t>(first.samples.size() + second.samples.size()));
+  CHECK(rep->samples_copied ==
+        static_cast<std::int64_t>(first.samples.size() + second.samples.size()));
 
   auto again = sync_sessions(*from, *to);
   REQUIRE(again.ok());
@@ -272,13 +286,15 @@ TEST_CASE("store backends: sync copies finished sessions once, whole and unchang
     auto ra = from->export_session(a.id).value();
     auto rb = to->export_session(b.id).value();
     REQUIRE(ra.blocks.size() == rb.blocks.size());
-    for (std::size_t i = 0; i < ra.blocks.size(); ++i) CHECK(ra.blocks[i].data == rb.blocks[i].data);
+    for (std::size_t i = 0; i < ra.blocks.size(); ++i)
+      CHECK(ra.blocks[i].data == rb.blocks[i].data);
     CHECK(rb.events.size() == ra.events.size());
     CHECK(rb.steps.size() == ra.steps.size());
     CHECK(rb.metrics.size() == ra.metrics.size());
     for (std::size_t i = 0; i < ra.metrics.size() && i < rb.metrics.size(); ++i) {
       CHECK(rb.metrics[i].name == ra.metrics[i].name);
-      CHECK((rb.metrics[i].value == ra.metrics[i].value || (std::isnan(ra.metrics[i].value) && std::isnan(rb.metrics[i].value))));
+      CHECK((rb.metrics[i].value == ra.metrics[i].value ||
+             (std::isnan(ra.metrics[i].value) && std::isnan(rb.metrics[i].value))));
     }
     REQUIRE(rb.score.has_value());
     CHECK(rb.score->details_json == ra.score->details_json);
@@ -294,7 +310,8 @@ TEST_CASE("store backends: sync copies finished sessions once, whole and unchang
   CHECK(to->sessions()->size() == 3);
 }
 
-TEST_CASE("store backends: 16 concurrent 1 kHz recorders lose nothing; a reader sees whole batches meanwhile",
+// (no ';' in a test name: CTest would cut the name there and run no case)
+TEST_CASE("store backends: 16 concurrent 1 kHz recorders lose nothing, and a reader sees whole batches",
           "[store][backends][load]") {
   TROCAR_BACKEND(t);
   REQUIRE(Store::open(t.target).ok());  // create the schema once, before the writers race
@@ -332,9 +349,11 @@ TEST_CASE("store backends: 16 concurrent 1 kHz recorders lose nothing; a reader 
         }
         bool ok = true;
         for (int k = 0; k < 2; ++k)
-          ok = ok && (n[k] == 0 || n[k] == static_cast<std::size_t>(std::lround(last[k] * 1000)) + 1);
+          ok = ok &&
+               (n[k] == 0 || n[k] == static_cast<std::size_t>(std::lround(last[k] * 1000)) + 1);
         // (stored times are float32 offsets within a block: equal to 1 us)
-        if (!ok || (n[0] + n[1] > 0 && std::abs(d->duration_s - std::max(last[0], last[1])) > 1e-6)) ++inconsistent;
+        if (!ok || (n[0] + n[1] > 0 && std::abs(d->duration_s - std::max(last[0], last[1])) > 1e-6))
+          ++inconsistent;
         ++snapshots;
       }
     }

@@ -43,9 +43,12 @@ class PgResult {
   long changed() const { return r_ ? std::strtol(PQcmdTuples(r_), nullptr, 10) : 0; }
   bool is_null(int row, int col) const { return PQgetisnull(r_, row, col) != 0; }
   std::string text(int row, int col) const {
-    return std::string(PQgetvalue(r_, row, col), static_cast<std::size_t>(PQgetlength(r_, row, col)));
+    return std::string(PQgetvalue(r_, row, col),
+                       static_cast<std::size_t>(PQgetlength(r_, row, col)));
   }
-  std::int64_t i64(int row, int col) const { return std::strtoll(PQgetvalue(r_, row, col), nullptr, 10); }
+  std::int64_t i64(int row, int col) const {
+    return std::strtoll(PQgetvalue(r_, row, col), nullptr, 10);
+  }
   /// float8 text: PostgreSQL 12+ prints the shortest exact form, so strtod gives the same double.
   double f64(int row, int col) const { return std::strtod(PQgetvalue(r_, row, col), nullptr); }
   /// Binary-format result columns (network byte order).
@@ -62,7 +65,9 @@ class PgResult {
     return d;
   }
   const char* bin_data(int row, int col) const { return PQgetvalue(r_, row, col); }
-  std::size_t bin_size(int row, int col) const { return static_cast<std::size_t>(PQgetlength(r_, row, col)); }
+  std::size_t bin_size(int row, int col) const {
+    return static_cast<std::size_t>(PQgetlength(r_, row, col));
+  }
   /// The five-character SQLSTATE of a failed statement, "" if none.
   std::string sqlstate() const {
     const char* s = r_ ? PQresultErrorField(r_, PG_DIAG_SQLSTATE) : nullptr;

@@ -196,17 +196,21 @@ std::string exec_error(PGconn* c, PGresult* raw, const std::string& what) {
 
 Result<PgSchemaState> pg_schema_state(PGconn* c, const std::string& where) {
   PgSchemaState s;
-  PgResult reg(PQexec(c, "SELECT to_regclass('trocar_schema') IS NOT NULL, "
-                         "(SELECT count(*) FROM pg_class k JOIN pg_namespace n ON n.oid = k.relnamespace "
-                         " WHERE n.nspname = current_schema() AND k.relkind IN ('r', 'v', 'm', 'p', 'f'))"));
-  if (!reg.ok() || reg.rows() != 1) return make_error(where, pg_describe(c, reg, "cannot read the database catalogue"));
+  PgResult reg(
+      PQexec(c,
+             "SELECT to_regclass('trocar_schema') IS NOT NULL, "
+             "(SELECT count(*) FROM pg_class k JOIN pg_namespace n ON n.oid = k.relnamespace "
+             " WHERE n.nspname = current_schema() AND k.relkind IN ('r', 'v', 'm', 'p', 'f'))"));
+  if (!reg.ok() || reg.rows() != 1)
+    return make_error(where, pg_describe(c, reg, "cannot read the database catalogue"));
   s.has_schema_table = reg.text(0, 0) == "t";
   s.tables = reg.i64(0, 1);
   if (!s.has_schema_table) return s;
   PgResult v(PQexec(c, "SELECT application_id, version FROM trocar_schema"));
   if (!v.ok()) return make_error(where, pg_describe(c, v, "cannot read the schema version"));
-  if (v.rows() != 1) return make_error(where, "the trocar_schema table has " + std::to_string(v.rows()) +
-                                                   " rows, not one; refusing to use this database");
+  if (v.rows() != 1)
+    return make_error(where, "the trocar_schema table has " + std::to_string(v.rows()) +
+                                 " rows, not one; refusing to use this database");
   s.application_id = v.i64(0, 0);
   s.version = static_cast<int>(v.i64(0, 1));
   return s;
@@ -215,7 +219,8 @@ Result<PgSchemaState> pg_schema_state(PGconn* c, const std::string& where) {
 Result<void> pg_migrate(PGconn* c, int target, const std::string& where) {
   for (;;) {
     PgResult begin(PQexec(c, "BEGIN"));
-    if (!begin.ok()) return make_error(where, pg_describe(c, begin, "cannot start the schema migration"));
+    if (!begin.ok())
+      return make_error(where, pg_describe(c, begin, "cannot start the schema migration"));
     auto fail = [&](const std::string& msg) -> Result<void> {
       PQclear(PQexec(c, "ROLLBACK"));
       return make_error(where, msg);
@@ -228,11 +233,13 @@ Result<void> pg_migrate(PGconn* c, int target, const std::string& where) {
     const int v = state->has_schema_table ? state->version : 0;
     if (v >= target) {
       PgResult done(PQexec(c, "COMMIT"));
-      if (!done.ok()) return make_error(where, pg_describe(c, done, "cannot finish the schema migration"));
+      if (!done.ok())
+        return make_error(where, pg_describe(c, done, "cannot finish the schema migration"));
       return {};
     }
     if (v < 0) return fail("invalid schema version " + std::to_string(v));
-    const std::string step = "schema migration " + std::to_string(v) + " -> " + std::to_string(v + 1);
+    const std::string step =
+        "schema migration " + std::to_string(v) + " -> " + std::to_string(v + 1);
     PGresult* r = PQexec(c, kPgMigrations[v]);
     if (PQresultStatus(r) != PGRES_COMMAND_OK && PQresultStatus(r) != PGRES_TUPLES_OK)
       return fail(exec_error(c, r, step + " failed"));

@@ -4,9 +4,12 @@
 
 namespace trocar::metrics::detail {
 
-Result<std::unique_ptr<StoreBackend>> open_postgres(const std::string&, const std::string& shown, Store::Mode) {
-  return make_error(shown, "this trocar was built without PostgreSQL (configure with -DTROCAR_WITH_POSTGRESQL=ON "
-                           "and libpq-dev installed)");
+Result<std::unique_ptr<StoreBackend>> open_postgres(const std::string&, const std::string& shown,
+                                                    Store::Mode) {
+  return make_error(
+      shown,
+      "this trocar was built without PostgreSQL (configure with -DTROCAR_WITH_POSTGRESQL=ON "
+      "and libpq-dev installed)");
 }
 
 }  // namespace trocar::metrics::detail

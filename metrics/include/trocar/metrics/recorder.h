@@ -1,9 +1,10 @@
-// Recorder: records one session without ever making a real-time thread wait for SQLite.
+// Recorder: records one session without ever making a real-time thread wait for the database
+// (a SQLite file or a PostgreSQL server: store.h).
 //
 // The haptic thread (push_sample) and the physics/scenario threads (push_event) copy fixed-size
 // records into lock-free ring queues (ring_queue.h); nothing on that path allocates, locks or does
 // I/O. A writer thread drains the queues every `flush_interval_s` (default 50 ms) and commits them
-// as one transaction in WAL mode (samples as one packed block per instrument), plus a heartbeat.
+// as one transaction (samples as one packed block per instrument), plus a heartbeat.
 // A process killed with SIGKILL therefore loses at most one flush interval plus one commit of
 // samples (the test asserts < 250 ms), and the next Store::open marks the session aborted.
 //
@@ -49,7 +50,8 @@ struct RecorderStats {
 
 class Recorder {
  public:
-  /// Opens (or creates) the database, starts the session and the writer thread.
+  /// Opens (or creates) the database (a path or a PostgreSQL connection string), starts the
+  /// session and the writer thread.
   static Result<std::unique_ptr<Recorder>> start(const std::string& db_path, const SessionDef& def,
                                                  const RecorderSettings& settings = {});
   Recorder(const Recorder&) = delete;

@@ -17,9 +17,9 @@
 namespace trocar::metrics {
 
 struct SyncReport {
-  int copied = 0;           // sessions new in the target
-  int already_there = 0;    // (station, uuid) was in the target before
-  int still_running = 0;    // not finished in the source: not copied
+  int copied = 0;         // sessions new in the target
+  int already_there = 0;  // (station, uuid) was in the target before
+  int still_running = 0;  // not finished in the source: not copied
   std::int64_t samples_copied = 0;
 };
 
