@@ -31,7 +31,7 @@ ReportStillsFn& report_stills() {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: trocar report [--db FILE] [--trainee NAME] [--session ID] [--format text|json|csv|html] [--out FILE]\n"
+    "usage: trocar report [--db FILE|URL] [--trainee NAME] [--session ID] [--format text|json|csv|html] [--out FILE]\n"
     "                     [--scene SCENARIO.lua] [--data DIR] [--no-scene]\n"
     "       trocar report --validity SCENARIO.lua [--per-group N] [--seed S] [--attempts K] [--threads T]\n"
     "                     [--format text|json|csv] [--out FILE] [--data DIR]\n"
@@ -51,7 +51,10 @@ constexpr const char* kUsage =
     "                 after the session's scenario under DATA/scenarios); needs an X display (xvfb-run -a)\n"
     "  --data DIR     folder holding assets/ and scenarios/ (default: found upwards, or $TROCAR_DATA_DIR)\n"
     "  --no-scene     html session page without the rendered scene (the path on plain axes only)\n"
-    "  --db FILE      session database (default: $TROCAR_DB, else $XDG_DATA_HOME/trocar/sessions.db,\n"
+    "  --db FILE|URL  session database: a SQLite file, or a PostgreSQL server as a libpq connection\n"
+    "                 string (postgresql://user@host/dbname, or host=... dbname=...; password from\n"
+    "                 ~/.pgpass or PGPASSWORD, never printed; docs/institution.md)\n"
+    "                 (default: $TROCAR_DB, else $XDG_DATA_HOME/trocar/sessions.db,\n"
     "                 else ~/.local/share/trocar/sessions.db)";
 
 int run_report(const std::vector<std::string>& argv) {
@@ -92,9 +95,10 @@ int run_report(const std::vector<std::string>& argv) {
   }
 
   const std::string path = args.get_or("--db", Store::default_path());
+  const bool server = is_server_target(path);
   std::error_code ec;
   // the report never overwrites its input: not the database, nor its journal / WAL files
-  if (auto out = args.get("--out")) {
+  if (auto out = args.get("--out"); out && !server) {
     namespace fs = std::filesystem;
     if (out->empty()) return usage_error("report", "--out needs a file name");
     const auto same = [&](const std::string& a, const std::string& b) {
@@ -109,7 +113,8 @@ int run_report(const std::vector<std::string>& argv) {
         return kExitUsage;
       }
   }
-  if (!std::filesystem::exists(path, ec)) {
+  if (auto out = args.get("--out"); out && out->empty()) return usage_error("report", "--out needs a file name");
+  if (!server && !std::filesystem::exists(path, ec)) {
     std::fprintf(stderr, "trocar report: %s: no session database here (run a session first, or pass --db)\n", path.c_str());
     return kExitFailure;
   }
