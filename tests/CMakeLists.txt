@@ -46,7 +46,10 @@ function(trocar_test_module module)
     include(${_dir}/module.cmake)
   endif()
   trocar_warnings(${_target})
-  catch_discover_tests(${_target} TEST_PREFIX "${module}: " PROPERTIES TIMEOUT 600 ${TROCAR_MODULE_TEST_PROPERTIES})
+  # --warn NoTests: a CTest entry that matches no case fails instead of passing silently (a ';' in a
+  # case name splits it into two CTest names that match nothing, which used to pass silently)
+  catch_discover_tests(${_target} TEST_PREFIX "${module}: " EXTRA_ARGS --warn NoTests
+                       PROPERTIES TIMEOUT 600 ${TROCAR_MODULE_TEST_PROPERTIES})
   set_property(GLOBAL APPEND PROPERTY TROCAR_TEST_MODULES ${module})
 endfunction()
 

@@ -83,6 +83,23 @@ json::Value metric_json(const MetricValidity& m) {
 
 }  // namespace
 
+namespace {
+
+// The smallest spread a force benchmark may have, N. The relative floor (5 % of the cohort's median)
+// collapses when a task needs almost no force (the flap drill's expert folds a weightless flap
+// with about 0.01 N), and then a gentle 0.2 N touch would read as 80 spreads off. So force metrics
+// also get the same 5 % of the published expert level in a box trainer (Horeman et al. 2010,
+// Surg Endosc: expert tool-tissue force 2.6 N peak, 0.9 N mean): 0.13 N for peaks, 0.045 N for
+// means and RMS. Keys are "name" or "name@instrument".
+double force_spread_floor(const std::string& key) {
+  const std::string name = key.substr(0, key.find('@'));
+  if (name == "force_peak" || name == "device_force_peak") return 0.05 * 2.6;
+  if (name == "force_rms" || name == "device_force_rms" || name == "force_mean_nonzero") return 0.05 * 0.9;
+  return 0.0;
+}
+
+}  // namespace
+
 BenchmarkSet derive_benchmarks(const std::vector<CohortSession>& experts) {
   BenchmarkSet b;
   b.experts = static_cast<int>(experts.size());
@@ -104,7 +121,7 @@ BenchmarkSet derive_benchmarks(const std::vector<CohortSession>& experts) {
     m.key = k;
     m.n = static_cast<int>(v.size());
     m.median = median(v);
-    m.spread = std::max(robust_spread(v), 0.05 * std::fabs(m.median));
+    m.spread = std::max({robust_spread(v), 0.05 * std::fabs(m.median), force_spread_floor(k)});
     m.p10 = quantile(v, 0.1);
     m.p90 = quantile(v, 0.9);
     b.metrics.push_back(m);
@@ -116,7 +133,8 @@ std::string benchmarks_lua(const BenchmarkSet& b) {
   std::string s;
   s += "-- Benchmarks of scenario '" + b.scenario + "' from an expert cohort: written by `trocar proficiency`.\n";
   s += "-- Do not edit by hand; rerun the command. Each metric: the median of the completed expert\n";
-  s += "-- sessions, spread = max(1.4826 x median absolute deviation, 5 % of |median|), the 10th and 90th\n";
+  s += "-- sessions, spread = max(1.4826 x median absolute deviation, 5 % of |median|; for forces also 5 %\n";
+  s += "-- of the published expert level: 0.13 N peak, 0.045 N mean/RMS), the 10th and 90th\n";
   s += "-- percentiles and n. Keys are metric names, \"name@instrument\" for per-instrument values.\n";
   s += "return {\n";
   s += "  format = 1,\n";

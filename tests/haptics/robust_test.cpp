@@ -54,7 +54,7 @@ TEST_CASE("robust 7: the documented jaw_close CSV without a jaw column opens and
   CHECK(given->front().jaw_angle == 0.0);
 }
 
-TEST_CASE("robust 3/5: keyframe CSV messages never quote the file; hostile lines stay bounded",
+TEST_CASE("robust 3/5: keyframe CSV messages never quote the file, hostile lines stay bounded",
           "[robust][haptics]") {
   auto secret = parse_keyframes_csv("root:x:0:0:root:/root:/bin/bash\n", "/etc/passwd");
   REQUIRE_FALSE(secret.ok());

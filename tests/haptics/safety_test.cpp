@@ -186,7 +186,7 @@ TEST_CASE("NaN or Inf in the model never reaches the device", "[haptics][safety]
   }
 }
 
-TEST_CASE("NaN in the device reading is ignored; the previous reading is used",
+TEST_CASE("NaN in the device reading is ignored, the previous reading is used",
           "[haptics][safety]") {
   HapticSettings s;
   s.limits.max_force_rate = 1e9;

@@ -92,7 +92,7 @@ TEST_CASE("scripted: position is C1 and the velocity is the derivative of the po
   CHECK(norm(sample_keyframes(keys, 5.0).linear_velocity) == 0.0);
 }
 
-TEST_CASE("scripted: orientation slerps at constant angular velocity; buttons step",
+TEST_CASE("scripted: orientation slerps at constant angular velocity, buttons step",
           "[haptics][scripted]") {
   std::vector<Keyframe> keys(3);
   keys[0].t = 0.0;

@@ -106,7 +106,7 @@ TEST_CASE("grid: structural, shear and flexion counts and lengths", "[mesh][grid
   CHECK(springs_at(*big, 3 * 7 + 3) == 12);
 }
 
-TEST_CASE("grid: options off leave only structural springs; bad counts fail", "[mesh][grid][errors]") {
+TEST_CASE("grid: options off leave only structural springs, bad counts fail", "[mesh][grid][errors]") {
   GridDef def;
   def.shear = false;
   auto m = build_grid(def);
@@ -162,7 +162,7 @@ TEST_CASE("equilateral: edge counts, lengths and 12 springs per interior node", 
   CHECK(springs_at(*big, 2 * 7 + 3) == 12);  // even row as well
 }
 
-TEST_CASE("cubic lattice: edge, face and body diagonal counts; closed outward surface", "[mesh][cubic]") {
+TEST_CASE("cubic lattice: edge, face and body diagonal counts, closed outward surface", "[mesh][cubic]") {
   CubicLatticeDef def;
   def.nx = 4;
   def.ny = 3;

@@ -129,7 +129,7 @@ TEST_CASE("scoring: unfinished sessions never pass and earn no time credit", "[m
   CHECK(score_session(r, v, {}, 0.0, "failed", 0.0).score == 0.0);
 }
 
-TEST_CASE("scoring: penalties past the benchmark keep growing; limits can be critical", "[metrics][assess][scoring]") {
+TEST_CASE("scoring: penalties past the benchmark keep growing, limits can be critical", "[metrics][assess][scoring]") {
   MetricRule force{"force_peak", -1, 1.5, 2.0, 1, Direction::LowerIsBetter};
   CHECK(score_metric(force, 3.5) == 0.0);
   CHECK(score_metric(force, 7.5) == 0.0);  // bounded: a yank at 7.5 N costs no more than 3.5 N

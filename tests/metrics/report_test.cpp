@@ -116,7 +116,7 @@ TEST_CASE("session report: outcome, score, steps, metrics against benchmarks, ev
   CHECK_FALSE(make_report(*store, req).ok());
 }
 
-TEST_CASE("trainee report is a learning curve; cohort report puts trainees side by side", "[report]") {
+TEST_CASE("trainee report is a learning curve, cohort report puts trainees side by side", "[report]") {
   Cohort c;
   auto store = Store::open(c.db);
   REQUIRE(store.ok());

@@ -112,7 +112,7 @@ TEST_CASE("robust 5: the JSON and scoring-rules decoders refuse hostile numbers"
   CHECK(good->metrics.size() == fixture_rules().metrics.size());
 }
 
-TEST_CASE("robust 6/8: report --out refuses the database; stored control characters are escaped",
+TEST_CASE("robust 6/8: report --out refuses the database, stored control characters are escaped",
           "[robust][report]") {
   const std::string exe = std::string(TROCAR_BINARY_DIR) + "/apps/trocar";
   if (!std::ifstream(exe)) {

@@ -28,7 +28,7 @@ TEST_CASE("a metric scores 100 at its benchmark and falls linearly to 0 at the t
   CHECK(score_metric(higher, std::nan("")) == 0.0);
 }
 
-TEST_CASE("the session score is the weighted mean; pass needs the pass score", "[scoring]") {
+TEST_CASE("the session score is the weighted mean, pass needs the pass score", "[scoring]") {
   ScoringRules r;
   r.metrics = {{"total_time", -1, 100, 50, 1.0, Direction::LowerIsBetter},
                {"force_peak", -1, 2.0, 2.0, 3.0, Direction::LowerIsBetter}};
@@ -81,7 +81,7 @@ TEST_CASE("FLS-style score is cutoff - time - penalties, normalised", "[scoring]
   CHECK_FALSE(score_session(r, values, events, 120).fls_raw);
 }
 
-TEST_CASE("scoring rules survive a JSON round trip; bad rules name the field", "[scoring]") {
+TEST_CASE("scoring rules survive a JSON round trip, bad rules name the field", "[scoring]") {
   ScoringRules r;
   r.metrics = {{"economy_of_motion", 1, 0.8, 0.3, 2.0, Direction::HigherIsBetter}};
   r.pass_score = 65;

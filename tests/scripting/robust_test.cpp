@@ -51,7 +51,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 }  // namespace
 
-TEST_CASE("robust 1: inputs that are not regular files or too large are refused; huge lattices "
+TEST_CASE("robust 1: inputs that are not regular files or too large are refused, huge lattices "
           "are bounded by a memory estimate", "[robust][lua]") {
   // a device: read until memory ran out (std::bad_alloc) before
   LoadResult dev = load_scenario("/dev/zero", test::options());
@@ -77,8 +77,8 @@ tissue "wall" { material = "abdominal-wall", model = "wang-ch7", cubic = { nx = 
   CHECK(contains(all_problems(huge), "GiB"));
 }
 
-TEST_CASE("robust 2: no script escapes the instruction budget; wall-clock limits; string library "
-          "protected; C work is charged", "[robust][lua][sandbox]") {
+TEST_CASE("robust 2: no script escapes the instruction budget, wall-clock limits, string library "
+          "protected, C work is charged", "[robust][lua][sandbox]") {
   SandboxLimits lim;
   lim.instruction_budget = 2'000'000;
   lim.callback_seconds = 10.0;

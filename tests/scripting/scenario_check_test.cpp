@@ -114,7 +114,7 @@ TEST_CASE("check: an infinite loop or a memory bomb in the scenario file is stop
   CHECK(contains(r.problems[0].text(), "memory limit of 16 MiB exceeded"));
 }
 
-TEST_CASE("check: the drill and the tutorial are valid; trocar check exits 0 or 1", "[lua][check]") {
+TEST_CASE("check: the drill and the tutorial are valid, trocar check exits 0 or 1", "[lua][check]") {
   for (const char* f : {"/scenarios/drills/flap_retraction.lua", "/scenarios/tutorial/lift_sheet.lua"}) {
     LoadResult r = load_scenario(std::string(TROCAR_SOURCE_DIR) + f);
     INFO(f << "\n" << test::all_problems(r));
@@ -163,7 +163,7 @@ TEST_CASE("check: parameterization warnings reach the author with file and line"
   CHECK(q.warnings.empty());
 }
 
-TEST_CASE("check: a tissue colour reaches the world definition; a bad one names its line", "[lua][check]") {
+TEST_CASE("check: a tissue colour reaches the world definition, a bad one names its line", "[lua][check]") {
   LoadResult r = test::load(
       "scenario { name = 'x' }\n"
       "tissue 'wall' { material = 'abdominal-wall', model = 'wang-ch7', color = { 0.8, 0.2, 0.1 }, cubic = { nx = 3, ny = 3, nz = 2, spacing = 0.01 } }\n"

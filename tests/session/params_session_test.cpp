@@ -90,7 +90,7 @@ TEST_CASE("params: a session stores the values it ran with, and replay reads the
 }
 
 TEST_CASE(
-    "params: trocar inspect lists parameters, tissues and region kinds; --param reaches the scene",
+    "params: trocar inspect lists parameters, tissues and region kinds, --param reaches the scene",
     "[session][params][cli]") {
   TempDir dir;
   // a scenario file inside the data tree is not needed: --data names it

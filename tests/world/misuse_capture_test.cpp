@@ -114,7 +114,7 @@ TEST_CASE("diagnostics: a host assert handler receives the misuse report and the
   set_assert_handler(&test::record_misuse);
 }
 
-TEST_CASE("diagnostics: the log handler receives warnings; the first non-finite input is logged once") {
+TEST_CASE("diagnostics: the log handler receives warnings, the first non-finite input is logged once") {
   WorldDef def;
   def.tissues.push_back(test::tissue_def("sheet", test::pinned_sheet(5, 0.005, 0.001), 2));
   def.instruments.push_back(test::vertical_grasper(Vec3{0.0, 0.0, 0.03}));

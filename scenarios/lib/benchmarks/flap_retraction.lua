@@ -1,6 +1,7 @@
 -- Benchmarks of scenario 'flap_retraction' from an expert cohort: written by `trocar proficiency`.
 -- Do not edit by hand; rerun the command. Each metric: the median of the completed expert
--- sessions, spread = max(1.4826 x median absolute deviation, 5 % of |median|), the 10th and 90th
+-- sessions, spread = max(1.4826 x median absolute deviation, 5 % of |median|; for forces also 5 %
+-- of the published expert level: 0.13 N peak, 0.045 N mean/RMS), the 10th and 90th
 -- percentiles and n. Keys are metric names, "name@instrument" for per-instrument values.
 return {
   format = 1,
@@ -12,19 +13,19 @@ return {
   completed = 20,
   first_seed = 1,
   attempt = 0,
-  generated_utc = "2026-12-18T04:08:16Z",
+  generated_utc = "2026-12-18T04:56:10Z",
   metrics = {
     ["angular_path"] = { median = 0.7214414475824171, spread = 0.08029880539871287, p10 = 0.6526202114115077, p90 = 0.8451391964610512, n = 20 },
     ["angular_path@grasper"] = { median = 0.7214414475824171, spread = 0.08029880539871287, p10 = 0.6526202114115077, p90 = 0.8451391964610512, n = 20 },
     ["contact_time.peritoneum"] = { median = 2.751499999999808, spread = 2.0748986999997894, p10 = 0.31080000000000024, p90 = 5.006200000000007, n = 20 },
     ["contact_time.wall"] = { median = 0, spread = 0, p10 = 0, p90 = 0, n = 20 },
-    ["device_force_peak@grasper"] = { median = 0.009367436502769121, spread = 0.001949651341672918, p10 = 0.007802969348118827, p90 = 0.033004245940773, n = 20 },
-    ["device_force_rms@grasper"] = { median = 0.001975271782275898, spread = 0.0003841622518111065, p10 = 0.0017320808086605112, p90 = 0.00942125025282951, n = 20 },
+    ["device_force_peak@grasper"] = { median = 0.009367436502769121, spread = 0.13, p10 = 0.007802969348118827, p90 = 0.033004245940773, n = 20 },
+    ["device_force_rms@grasper"] = { median = 0.0019752717693229237, spread = 0.045000000000000005, p10 = 0.0017320808021329362, p90 = 0.009421250251654786, n = 20 },
     ["economy_of_motion@grasper"] = { median = 0.5749006102624505, spread = 0.02874503051312253, p10 = 0.5518018615802286, p90 = 0.6057420206190484, n = 20 },
-    ["force_mean_nonzero@grasper"] = { median = 0, spread = 0, p10 = 0, p90 = 0.01554411285173314, n = 20 },
-    ["force_peak"] = { median = 0.009426883273480128, spread = 0.001881562368456772, p10 = 0.008019453238964518, p90 = 0.019569068921278476, n = 20 },
-    ["force_peak@grasper"] = { median = 0.009426883273480128, spread = 0.001881562368456772, p10 = 0.008019453238964518, p90 = 0.019569068921278476, n = 20 },
-    ["force_rms@grasper"] = { median = 0.0018215455069717397, spread = 0.00032228422903497745, p10 = 0.0015546943988657632, p90 = 0.0056820694417679144, n = 20 },
+    ["force_mean_nonzero@grasper"] = { median = 0, spread = 0.045000000000000005, p10 = 0, p90 = 0.015544112782751082, n = 20 },
+    ["force_peak"] = { median = 0.009426883273480128, spread = 0.13, p10 = 0.008019453238964518, p90 = 0.019569068921278476, n = 20 },
+    ["force_peak@grasper"] = { median = 0.009426883273480128, spread = 0.13, p10 = 0.008019453238964518, p90 = 0.019569068921278476, n = 20 },
+    ["force_rms@grasper"] = { median = 0.0018215455044085019, spread = 0.045000000000000005, p10 = 0.00155469439537744, p90 = 0.0056820694408204865, n = 20 },
     ["grasp_time.peritoneum"] = { median = 7.574000000000864, spread = 0.5589402000001866, p10 = 6.974700000000664, p90 = 8.265200000000858, n = 20 },
     ["grasp_time.wall"] = { median = 0, spread = 0, p10 = 0, p90 = 0, n = 20 },
     ["grasps.peritoneum"] = { median = 1, spread = 0.05, p10 = 1, p90 = 1, n = 20 },
@@ -34,8 +35,8 @@ return {
     ["impulse_above_force_threshold"] = { median = 0, spread = 0, p10 = 0, p90 = 0, n = 20 },
     ["impulse_above_force_threshold@grasper"] = { median = 0, spread = 0, p10 = 0, p90 = 0, n = 20 },
     ["insertion_depth_max@grasper"] = { median = 0.21733134507367535, spread = 0.010866567253683769, p10 = 0.21590605562098492, p90 = 0.2181848511663374, n = 20 },
-    ["insertion_depth_mean@grasper"] = { median = 0.17491122946426282, spread = 0.008745561473213141, p10 = 0.17212859301948336, p90 = 0.1776022804527857, n = 20 },
-    ["mean_speed@grasper"] = { median = 0.022727299496824685, spread = 0.003208567216918324, p10 = 0.02034992988169914, p90 = 0.030883438288094072, n = 20 },
+    ["insertion_depth_mean@grasper"] = { median = 0.17491122947032278, spread = 0.00874556147351614, p10 = 0.17212859302328942, p90 = 0.17760228046734602, n = 20 },
+    ["mean_speed@grasper"] = { median = 0.022727299498075115, spread = 0.00320856717976664, p10 = 0.020349929923916047, p90 = 0.030883438297832327, n = 20 },
     ["missed_grasps"] = { median = 0, spread = 0, p10 = 0, p90 = 0, n = 20 },
     ["movements"] = { median = 3.5, spread = 0.7413, p10 = 1, p90 = 5, n = 20 },
     ["movements@grasper"] = { median = 3.5, spread = 0.7413, p10 = 1, p90 = 5, n = 20 },
@@ -43,7 +44,7 @@ return {
     ["path_length@grasper"] = { median = 0.21133584003003153, spread = 0.010566792001501577, p10 = 0.2006754867926089, p90 = 0.21871675967754756, n = 20 },
     ["penetration_max.peritoneum"] = { median = 2.735233568042835e-05, spread = 6.451428289892272e-06, p10 = 2.007958742519247e-05, p90 = 3.4536624016254016e-05, n = 20 },
     ["penetration_max.wall"] = { median = 0, spread = 0, p10 = 0, p90 = 0, n = 20 },
-    ["smoothness_ldlj@grasper"] = { median = -22.31619382896038, spread = 1.1158096914480191, p10 = -23.58982923365185, p90 = -21.01338618307295, n = 20 },
+    ["smoothness_ldlj@grasper"] = { median = -22.31619701833005, spread = 1.1158098509165026, p10 = -23.589829986144657, p90 = -21.01338444323116, n = 20 },
     ["step_time.grasp"] = { median = 0.945999999999896, spread = 0.20756399999997713, p10 = 0.8079999999999112, p90 = 1.27399999999986, n = 20 },
     ["step_time.hold"] = { median = 3.0010000000009676, spread = 0.1500500000000484, p10 = 3.0010000000003556, p90 = 3.001000000001002, n = 20 },
     ["step_time.reach"] = { median = 1.695999999999924, spread = 0.2742809999999698, p10 = 1.3989999999999567, p90 = 2.015999999999889, n = 20 },
