@@ -38,3 +38,13 @@ material "hernia-mesh" {
   E = 20e6, nu = 0.3, density = 900, thickness = 0.0005, damping = 10, tear_strain = 0.5,
   description = "polypropylene hernia mesh treated as isotropic (the real mesh is anisotropic)",
 }
+
+material "vessel" {
+  E = 1e6, nu = 0.45, density = 1060, thickness = 0.001, damping = 40, tear_strain = 0.3,
+  description = "vessel wall and vas deferens, order of 1 MPa (textbook order, verify per vessel)",
+}
+
+material "bone" {
+  E = 10e9, nu = 0.3, density = 1900, thickness = 0, damping = 50, tear_strain = 0,
+  description = "pubic bone; scenes pin it (rigid), so only its mass and contact matter",
+}

@@ -322,6 +322,9 @@ Result<World> create_world(WorldDef def) {
     t.state = make_rest_state(t.model);
     t.settings = td.settings;
     t.use_guard = td.guard;
+    t.immobile = t.model.node_count() > 0 &&
+                 std::all_of(t.model.node_kind.begin(), t.model.node_kind.end(),
+                             [](NodeKind k) { return k == NodeKind::kPinned; });
     t.guard_settings = td.guard_settings;
     t.gravity_scale = td.gravity_scale;
     for (int c = 0; c < 3; ++c) t.display_color[c] = td.display_color[c];

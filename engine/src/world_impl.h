@@ -113,6 +113,9 @@ struct TissueRuntime {
   StepWorkspace workspace;
   StepSettings settings;
   bool use_guard = true;
+  /// Every node pinned (rigid anatomy: bone, ligaments): nothing to integrate and no strain, so
+  /// the step skips it; it still collides. Node kinds do not change after create_world().
+  bool immobile = false;
   StepGuardSettings guard_settings;
   std::optional<StepGuard> guard;          // built on the first step (allocates then only)
   double gravity_scale = 1.0;

@@ -99,6 +99,7 @@ void World::Impl::update_strain_and_events(double dt) {
   // spring strain, per-node colouring, over-limit events (rising edge)
   for (std::size_t ti = 0; ti < tissues.size(); ++ti) {
     detail::TissueRuntime& t = tissues[ti];
+    if (t.immobile) continue;  // pinned at rest: every strain stays 0
     const TissueModel& m = t.model;
     std::fill(t.node_strain.begin(), t.node_strain.end(), 0.0f);
     double max_s = 0.0;
@@ -201,6 +202,10 @@ WorldStepReport World::step(double dt) {
     w.detect_contacts(h);
     for (std::size_t ti = 0; ti < w.tissues.size(); ++ti) {
       detail::TissueRuntime& t = w.tissues[ti];
+      if (t.immobile) {  // rigid: its state is its rest state forever
+        t.state.time += h;
+        continue;
+      }
       StepSettings settings = t.settings;
       settings.dt = h;
       StepInputs inputs;

@@ -4,6 +4,7 @@
 #include <initializer_list>
 
 #include "report_internal.h"
+#include "trocar/text_escape.h"
 
 namespace trocar::metrics::detail {
 
@@ -30,12 +31,14 @@ std::string text_report_impl(const Value& m) {
     o += "  started   " + s["start_utc"].as_string() + ", duration " + num(s["duration_s"], 1) + " s, device " +
          s["device"].as_string() + ", engine " + s["engine_version"].as_string() + "\n";
     o += "  outcome   " + s["outcome"].as_string();
-    if (!s["abort_reason"].as_string().empty()) o += " (" + s["abort_reason"].as_string() + ")";
+    // stored reasons are one line each: a newline or escape in one is shown escaped, so a reason
+    // cannot fake further report lines (docs/security.md)
+    if (!s["abort_reason"].as_string().empty()) o += " (" + escape_control(s["abort_reason"].as_string()) + ")";
     o += "\n";
     const Value& sc = m["score"];
     if (sc.is_object()) {
       o += "  score     " + num(sc["score"], 1) + " / 100, " + (sc["passed"].as_bool() ? "PASS" : "FAIL");
-      if (sc["critical_failure"].as_bool()) o += " (critical error: " + sc["critical_reason"].as_string() + ")";
+      if (sc["critical_failure"].as_bool()) o += " (critical error: " + escape_control(sc["critical_reason"].as_string()) + ")";
       if (sc["fls_raw"].is_number()) o += "; FLS-style " + num(sc["fls_raw"], 1) + " s (" + num(sc["fls_normalized"], 1) + ")";
       o += "\n";
     } else {

@@ -267,6 +267,7 @@ LoadResult load_impl(const std::string& code, const std::string& chunk_name,
   detail::bind_declarations(L);
   detail::bind_sim(L);
   detail::bind_params(L, options.params);
+  detail::bind_asset_data(L, s->data_root, std::filesystem::path(locate_from).parent_path().generic_string());
 
   // run the file: it records declarations (and reads its parameters)
   Result<void> r = s->sandbox_->run_string(code, chunk_name);

@@ -2,6 +2,8 @@
 // (assets/materials.lua). The geometry builders are in scene_geometry.cpp.
 #include <cmath>
 
+#include <map>
+
 #include "scene_readers.h"
 #include "trocar/parameterize.h"
 
@@ -28,6 +30,25 @@ std::vector<std::string> scheme_names() {
                    Scheme::kWangCh7Printed, Scheme::kBccUniform})
     out.emplace_back(scheme_name(s));
   return out;
+}
+
+// m^3: the volume a closed surface encloses (divergence theorem), else the area times thickness.
+double mesh_volume_or_area(const TissueModel& m, double thickness) {
+  double vol6 = 0.0, area2 = 0.0;
+  for (const Triangle& t : m.surface_triangles) {
+    const Vec3& a = m.node_rest_pos[static_cast<std::size_t>(t.v[0])];
+    const Vec3& b = m.node_rest_pos[static_cast<std::size_t>(t.v[1])];
+    const Vec3& c = m.node_rest_pos[static_cast<std::size_t>(t.v[2])];
+    vol6 += dot(a, cross(b, c));
+    area2 += norm(cross(b - a, c - a));
+  }
+  std::map<std::pair<std::int32_t, std::int32_t>, int> edges;  // closed: every edge used twice
+  for (const Triangle& t : m.surface_triangles)
+    for (int e = 0; e < 3; ++e)
+      ++edges[{std::min(t.v[e], t.v[(e + 1) % 3]), std::max(t.v[e], t.v[(e + 1) % 3])}];
+  bool closed = !edges.empty();
+  for (const auto& [edge, count] : edges) closed = closed && count == 2;
+  return closed ? std::fabs(vol6) / 6.0 : 0.5 * area2 * thickness;
 }
 
 std::vector<std::string> integrator_names() {
@@ -141,11 +162,15 @@ void read_tissue(ScenePass& p, const Decl& d, std::size_t di) {
   s.models[d.name] = model_name;
   Scheme scheme = Scheme::kNaive;
   bool scheme_ok = false;
-  if (model_name == "fem-linear" || model_name == "fem-corotational") {
+  const bool rigid = model_name == "rigid";
+  if (rigid) {
+    scheme_ok = true;  // no springs to parameterize: every node is pinned (see below)
+  } else if (model_name == "fem-linear" || model_name == "fem-corotational") {
     r.problem(r.what() + ": model '" + model_name + "' is not available in scenes yet (the world "
               "steps spring models only); use a spring scheme");
   } else if (!parse_scheme(model_name, &scheme)) {
     std::vector<std::string> names = scheme_names();
+    names.emplace_back("rigid");
     names.emplace_back("fem-linear");
     names.emplace_back("fem-corotational");
     r.problem(with_suggestion(r.what() + ": unknown model '" + model_name + "'", model_name, names));
@@ -191,7 +216,19 @@ void read_tissue(ScenePass& p, const Decl& d, std::size_t di) {
         if (const double v = model.node_rest_pos[n][k]; !limits::world.coordinate.admits(v))
           far = out_of_range(limits::world.coordinate,
                              "node " + std::to_string(n + 1) + " " + "xyz"[k], v);
-    auto rep = far.empty() ? parameterize(model, mat, scheme) : Result<ParameterizationReport>(make_error("", far));
+    // "rigid": bone, ligament, anything a scene does not deform. Every node pinned, springs
+    // without stiffness (the surface stays for contact and the view); the mass is the material's
+    // density times the enclosed (or sheet) volume, shared equally, for reports only.
+    if (rigid && far.empty()) {
+      model.conform_arrays();
+      for (NodeKind& k : model.node_kind) k = NodeKind::kPinned;
+      for (double& k : model.spring_stiffness) k = 0.0;
+      const double volume = std::max(mesh_volume_or_area(model, mat.thickness), 0.0);
+      for (double& m : model.node_mass) m = mat.density * volume / static_cast<double>(model.node_count());
+    }
+    auto rep = !far.empty() ? Result<ParameterizationReport>(make_error("", far))
+               : rigid      ? Result<ParameterizationReport>(ParameterizationReport{})
+                            : parameterize(model, mat, scheme);
     if (!rep.ok()) {
       r.problem(r.what() + ": " + rep.error().message());
     } else {

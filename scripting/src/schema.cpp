@@ -23,7 +23,7 @@ std::vector<DeclSpec> make_specs() {
         {"check_interval", "number", false, "s between condition checks (default: every step)"}}},
       {"tissue", true,
        {{"material", "string|table", true, "material library name, or a table (see material)"},
-        {"model", "string", false, "parameterization scheme (default \"naive\")"},
+        {"model", "string", false, "parameterization scheme (default \"naive\"), or \"rigid\" (every node pinned)"},
         {"mesh", "string", false, "mesh file relative to the data folder (.msh, .obj, .stl, ...)"},
         {"scale", "number", false, "mesh file units to m (default 1)"},
         {"chain", "table", false, "1D chain builder"},
@@ -270,8 +270,9 @@ const DeclSpec* find_spec(const std::string& kind) {
 }
 
 std::vector<std::string> declaration_functions() {
-  return {"scenario", "param",  "tissue",  "region",  "attachment", "port",      "instrument",
-          "camera",   "effects", "step",    "scoring",    "trajectory"};
+  // param and asset_data return a value while the file runs (scenario_params.cpp, asset_data.cpp)
+  return {"scenario",   "param",   "asset_data", "tissue", "region",  "attachment", "port",
+          "instrument", "camera",  "effects",    "step",   "scoring", "trajectory"};
 }
 
 std::vector<std::string> handler_functions() {

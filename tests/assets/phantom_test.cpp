@@ -147,7 +147,7 @@ TEST_CASE("phantom: every file the committed manifests name exists",
       CHECK(std::filesystem::exists(anatomy(std::string(dir) + "/" + (*it)[2].str())));
       ++n;
     }
-    CHECK(n == 18 * 2 + 14);  // surface + texture each, tet volumes for the 14 deformable
+    CHECK(n == 19 * 2 + 14);  // surface + texture each (18 labels and the draped peritoneum), tets for 14
     for (const char* region :
          {"\"triangle_of_doom\"", "\"triangle_of_pain\"", "\"myopectineal_orifice\"",
           "\"internal_ring\"", "\"pubic_tubercle\"", "\"defect_indirect\"", "\"defect_direct\"",

@@ -3,6 +3,7 @@
 // volume within 2 %; the tet volumes fill their surfaces; the build writes what the manifest lists.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -11,6 +12,7 @@
 #include "trocar/assets/asset_build.h"
 #include "trocar/assets/gmsh_tet.h"
 #include "trocar/assets/label_volume.h"
+#include "trocar/assets/peritoneum_drape.h"
 #include "trocar/assets/surface_extract.h"
 #include "trocar/mesh_io.h"
 #include "trocar/surface_check.h"
@@ -94,9 +96,12 @@ TEST_CASE("pipeline: build writes surfaces, tets, textures and a manifest listin
   o.target_triangles = 600;
   auto r = build_assets(o);
   REQUIRE(r.ok());
-  REQUIRE(r->structures.size() == 4);
+  REQUIRE(r->structures.size() == 5);  // the four labels and the draped peritoneum
+  CHECK(r->structures.back().name == "peritoneum");
+  CHECK(std::filesystem::exists(dir.file("surfaces/peritoneum.obj")));
   for (const StructureReport& s : r->structures) {
     INFO(s.name);
+    if (s.name == "peritoneum") continue;  // an open sheet: the drape test checks it
     CHECK(std::filesystem::exists(dir.file("surfaces/" + s.name + ".obj")));
     CHECK(std::filesystem::exists(dir.file("volumes/" + s.name + ".msh")) ==
           (s.kind == "deformable"));
@@ -119,4 +124,46 @@ TEST_CASE("pipeline: build writes surfaces, tets, textures and a manifest listin
   CHECK(text.str().find("\"surface\": \"surfaces/vessel.obj\"") != std::string::npos);
   CHECK(text.str().find("\"volume_mesh\": \"volumes/ball.msh\"") != std::string::npos);
   CHECK(std::filesystem::exists(dir.file("manifest.lua")));
+}
+
+TEST_CASE("pipeline: the peritoneum drapes over the highest tissue, never into it", "[assets][pipeline][drape]") {
+  // a 40 x 30 mm floor at z in [0, 2) mm with a 10 x 10 x 8 mm block on it (1 mm voxels)
+  LabelVolume v;
+  v.nx = 41;
+  v.ny = 31;
+  v.nz = 12;
+  v.spacing = {0.001, 0.001, 0.001};
+  v.labels.assign(static_cast<std::size_t>(v.nx * v.ny * v.nz), 0);
+  for (int k = 0; k < v.nz; ++k)
+    for (int j = 0; j < v.ny; ++j)
+      for (int i = 0; i < v.nx; ++i)
+        if (k < 2 || (i >= 15 && i < 25 && j >= 10 && j < 20 && k < 10)) v.labels[v.index(i, j, k)] = 1;
+  DrapeOptions o;  // 5 mm grid, 3 mm reach, 1 mm lift
+  auto s = drape_peritoneum(v, o, "test");
+  REQUIRE(s.ok());
+  REQUIRE(s->mesh.nodes.size() == 9u * 7u);  // 40 / 5 + 1 by 30 / 5 + 1
+  CHECK(s->mesh.triangles.size() == 2u * 8u * 6u);
+  CHECK(s->uv.size() == s->mesh.nodes.size());
+  const double floor_top = 0.0015, block_top = 0.0095;  // upper faces of the top voxels, m
+  for (const Vec3& p : s->mesh.nodes) {
+    const bool over_block = p.x >= 0.015 - 0.003 && p.x <= 0.024 + 0.003 && p.y >= 0.010 - 0.003 && p.y <= 0.019 + 0.003;
+    INFO(p.x << " " << p.y << " " << p.z);
+    CHECK(p.z >= (over_block ? block_top : floor_top) + 0.001 - 1e-12);  // never into the tissue
+  }
+  // the node over the block's centre (20, 15) mm lies 1 mm above it; a corner 1 mm above the floor
+  CHECK(s->mesh.nodes[4 + 9 * 3].z == Approx(block_top + 0.001).margin(1e-9));
+  // far from the block the sheet lies on the floor (a little above: the tent and the smoothing)
+  CHECK(s->mesh.nodes[0].z >= floor_top + 0.001 - 1e-12);
+  CHECK(s->mesh.nodes[0].z <= floor_top + 0.001 + 0.0015);
+  // the tent: no slope between neighbours exceeds max_slope
+  for (std::size_t j = 0; j < 7; ++j)
+    for (std::size_t i = 0; i + 1 < 9; ++i) {
+      CHECK(std::fabs(s->mesh.nodes[j * 9 + i + 1].z - s->mesh.nodes[j * 9 + i].z) <= o.max_slope * o.spacing + 1e-12);
+      if (j + 1 < 7) CHECK(std::fabs(s->mesh.nodes[(j + 1) * 9 + i].z - s->mesh.nodes[j * 9 + i].z) <= o.max_slope * o.spacing + 1e-12);
+    }
+  // hostile options
+  o.spacing = 0.0;
+  CHECK_FALSE(drape_peritoneum(v, o, "test").ok());
+  o.spacing = 0.0001;
+  CHECK_FALSE(drape_peritoneum(v, o, "test").ok());
 }

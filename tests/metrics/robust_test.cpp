@@ -140,4 +140,9 @@ TEST_CASE("robust 6/8: report --out refuses the database, stored control charact
   CHECK(out.find('\x1b') == std::string::npos);
   CHECK(out.find('\x07') == std::string::npos);
   CHECK(contains(out, "\\x1b[2J"));
+  // a stored reason is one line: a newline in it cannot fake a further report line
+  sql(db, "UPDATE sessions SET abort_reason = 'device lost' || char(10) || '  score     FAKE / 100, PASS'");
+  CHECK(run(exe + " report --db " + db + " --session " + std::to_string(f.id), out) == 0);
+  CHECK(contains(out, "(device lost\\x0a  score     FAKE / 100, PASS)"));
+  CHECK_FALSE(contains(out, "\n  score     FAKE"));
 }

@@ -132,6 +132,12 @@ double plate_press_force(double h, double depth, double* contact_nodes) {
   const double reach = 0.001 + 0.0005;  // jaw radius + the tissue's contact margin
   world.set_instrument_input(id, world.input_for_tip(id, Vec3{0.0003, 0.0, reach - depth}, 0.0, true));
   for (int i = 0; i < 40; ++i) REQUIRE(world.step(1e-3).flags == kStepOk);
+  // every node pinned: the world skips the plate's integration (rigid anatomy), yet it collides
+  const TissueId plate = world.find_tissue("plate");
+  const TissueModel& pm = world.tissue_model(plate);
+  const TissueState& ps = world.tissue_state(plate);
+  for (std::size_t i = 0; i < pm.node_rest_pos.size(); ++i) REQUIRE(ps.pos[i] == pm.node_rest_pos[i]);
+  CHECK(ps.time == Approx(0.04));
   *contact_nodes = world.contact_count(id);
   return norm(world.instrument_force(id));
 }

@@ -9,6 +9,7 @@
 #include <set>
 
 #include "regions.h"
+#include "trocar/assets/peritoneum_drape.h"
 #include "trocar/assets/gmsh_tet.h"
 #include "trocar/assets/label_volume.h"
 #include "trocar/assets/surface_extract.h"
@@ -181,6 +182,71 @@ Result<BuildReport> build_assets(const BuildOptions& o) {
             .set("tetrahedra", Doc::number(static_cast<double>(s.tetrahedra))));
     report.structures.push_back(s);
   }
+  // the peritoneum: no label of its own, draped over everything the base volume holds
+  Doc drape = Doc::null();
+  if (o.peritoneum && o.only.empty()) {
+    const auto t0 = std::chrono::steady_clock::now();
+    std::size_t base = volumes.size();
+    for (std::size_t i = 0; i < volume_files.size(); ++i)
+      if (fs::path(volume_files[i]).filename() == "volume.vti") base = i;
+    if (base == volumes.size()) return make_error(o.dir, "no volume.vti to drape the peritoneum over");
+    auto sheet = drape_peritoneum(volumes[base], DrapeOptions{}, volume_files[base] + ": peritoneum");
+    if (!sheet.ok()) return sheet.error();
+    const std::string obj = "surfaces/peritoneum.obj";
+    if (auto r = write_obj(*sheet, (dir / obj).string(), "peritoneum"); !r) return r.error();
+    Vec3 lo{HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi{-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+    for (const Vec3& p : sheet->mesh.nodes)
+      for (int k = 0; k < 3; ++k) {
+        lo[k] = std::min(lo[k], p[k]);
+        hi[k] = std::max(hi[k], p[k]);
+      }
+    StructureReport s;
+    s.name = "peritoneum";
+    s.kind = "deformable";
+    s.vertices = static_cast<std::int64_t>(sheet->mesh.nodes.size());
+    s.triangles = static_cast<std::int64_t>(sheet->mesh.triangles.size());
+    s.seconds = seconds_since(t0);
+    textures.insert("peritoneum");
+    if (o.progress) {
+      char line[200];
+      std::snprintf(line, sizeof line, "[drape] peritoneum: %lld nodes, %lld triangles (a sheet over the region), %6.2f s",
+                    static_cast<long long>(s.vertices), static_cast<long long>(s.triangles), s.seconds);
+      o.progress(line);
+    }
+    structures.push(Doc::object()
+                        .set("name", Doc::string("peritoneum"))
+                        .set("label", Doc::number(0))  // 0: derived (draped), not a label
+                        .set("kind", Doc::string("deformable"))
+                        .set("variant", Doc::null())
+                        .set("color", Doc::array().push(Doc::number(0.93)).push(Doc::number(0.78)).push(Doc::number(0.74)))
+                        .set("texture", Doc::string("textures/peritoneum.png"))
+                        .set("surface", Doc::string(obj))
+                        .set("sheet", Doc::boolean(true))  // an open 2D sheet, not a closed surface
+                        .set("volume_mesh", Doc::null())
+                        .set("bbox", Doc::object().set("min", Doc::vec3(lo)).set("max", Doc::vec3(hi)))
+                        .set("voxels", Doc::number(0))
+                        .set("voxel_volume", Doc::number(0))
+                        .set("surface_volume", Doc::number(0))
+                        .set("vertices", Doc::number(static_cast<double>(s.vertices)))
+                        .set("triangles", Doc::number(static_cast<double>(s.triangles)))
+                        .set("tetrahedra", Doc::number(0)));
+    report.structures.push_back(s);
+    // the sheet's rest heights on its grid, so that a scene can place tools on it (the landmark
+    // drill's probe touches the peritoneum over each landmark): z at origin + (i, j) * spacing
+    const DrapeOptions d;
+    const Vec3& first = sheet->mesh.nodes.front();
+    std::size_t nx = 1;
+    while (nx < sheet->mesh.nodes.size() && sheet->mesh.nodes[nx].y == first.y) ++nx;
+    Doc heights = Doc::array();
+    for (const Vec3& p : sheet->mesh.nodes) heights.push(Doc::number(p.z));
+    drape = Doc::object()
+                .set("structure", Doc::string("peritoneum"))
+                .set("origin", Doc::array().push(Doc::number(first.x)).push(Doc::number(first.y)))
+                .set("spacing", Doc::number(d.spacing))
+                .set("nx", Doc::number(static_cast<double>(nx)))
+                .set("ny", Doc::number(static_cast<double>(sheet->mesh.nodes.size() / nx)))
+                .set("z", std::move(heights));
+  }
   for (const std::string& t : textures) {
     auto img = make_texture(t, o.texture_size);
     if (!img.ok()) return img.error();
@@ -228,7 +294,8 @@ Result<BuildReport> build_assets(const BuildOptions& o) {
           .set("volumes", std::move(files))
           .set("structures", std::move(structures))
           .set("regions", std::move(regions))
-          .set("defects", std::move(defects));
+          .set("defects", std::move(defects))
+          .set("drape", std::move(drape));
   // a partial build (--only) updates its structures' files but leaves the folder's manifest
   // alone: it would otherwise list only the rebuilt structures
   if (o.only.empty()) {

@@ -22,6 +22,9 @@ struct BuildOptions {
   double tet_size = 0.0;                 // m, 0: from the surface
   bool tetrahedralize = true;
   bool regions = true;  // derive the named regions (needs the phantom's labels)
+  /// drape the peritoneum over volume.vti (surfaces/peritoneum.obj, a deformable sheet; full
+  /// builds only: --only leaves it alone)
+  bool peritoneum = true;
   std::string gmsh = "gmsh";
   int texture_size = 128;                            // pixels
   std::function<void(const std::string&)> progress;  // one line per structure

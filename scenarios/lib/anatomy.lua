@@ -1,0 +1,186 @@
+-- The posterior inguinal region as a scene: require("anatomy").
+--
+--   local anatomy = require("anatomy")
+--   local scene = anatomy.inguinal { side = "right", defect = "indirect" }
+--
+-- declares, from the committed assets (assets/anatomy/inguinal_SIDE/manifest.lua, written by
+-- `trocar asset build`; frame and sources in docs/anatomy.md):
+--   * the peritoneum: a deformable sheet draped over everything the scope sees, its rim pinned
+--     (it continues beyond the scene), weightless (its weight is carried by the tissue under it);
+--   * every structure of the manifest for this side and defect (the other defects' sacs are left
+--     out): rigid by default (all nodes pinned; bone, ligaments and the wall do not move in a
+--     landmark drill), or deformable when listed in `deformable` (their tet volumes, or their
+--     surfaces as sheets);
+--   * loose areolar tissue as attachments of the peritoneum to the rigid fascia under it (not yet
+--     breakable: the dissection issue adds that);
+--   * one region per named region of the manifest, with its kind (landmark, danger, defect, mpo)
+--     and a display label; the defect region only for the chosen defect.
+-- Options: side ("right" | "left"), defect ("indirect" | "direct" | "femoral"), deformable (a set
+-- of structure names), collide_rigid (instruments touch rigid structures; default false: they lie
+-- under the peritoneum, which the instrument touches), peritoneum (table of tissue keys to
+-- override, e.g. { substeps = 4 }).
+-- Returns { manifest = <the manifest>, landmarks = {names...}, danger = {names...},
+--           defect_region = name, tissues = {names...} }.
+local M = {}
+
+M.sides = { "right", "left" }
+M.defects = { "indirect", "direct", "femoral" }
+
+-- what a surgeon calls each region and structure
+M.labels = {
+  coopers_ligament = "Cooper's ligament",
+  inferior_epigastric_vessels = "inferior epigastric vessels",
+  vas_deferens = "vas deferens",
+  spermatic_vessels = "spermatic vessels",
+  external_iliac_artery = "external iliac artery",
+  external_iliac_vein = "external iliac vein",
+  iliopubic_tract = "iliopubic tract",
+  femoral_canal = "femoral canal",
+  pubic_tubercle = "pubic tubercle",
+  internal_ring = "internal (deep) inguinal ring",
+  triangle_of_doom = "triangle of doom",
+  triangle_of_pain = "triangle of pain",
+  myopectineal_orifice = "myopectineal orifice",
+  defect_indirect = "indirect hernia defect",
+  defect_direct = "direct hernia defect",
+  defect_femoral = "femoral hernia defect",
+}
+
+-- the material of each structure (assets/materials.lua)
+M.materials = {
+  transversalis_fascia = "fascia", transversus_abdominis = "abdominal-wall", rectus_abdominis = "abdominal-wall",
+  pubic_bone = "bone", pubic_symphysis = "bone", coopers_ligament = "fascia", iliopubic_tract = "fascia",
+  inferior_epigastric_vessels = "vessel", external_iliac_artery = "vessel", external_iliac_vein = "vessel",
+  vas_deferens = "vessel", spermatic_vessels = "vessel", femoral_canal = "abdominal-wall",
+  iliopsoas = "abdominal-wall", internal_ring = "fascia", sac_indirect = "peritoneum",
+  sac_direct = "peritoneum", sac_femoral = "peritoneum", peritoneum = "peritoneum",
+}
+
+local function member(list, value)
+  for _, v in ipairs(list) do if v == value then return true end end
+  return false
+end
+
+local function check_option(name, value, choices)
+  if not member(choices, value) then
+    error(("anatomy.inguinal: %s '%s' is not one of %s"):format(name, tostring(value), table.concat(choices, ", ")), 3)
+  end
+end
+
+local ALL = { min = { -1, -1, -1 }, max = { 1, 1, 1 } }  -- every node (m; the scene spans 0.2 m)
+
+function M.manifest(side)
+  check_option("side", side, M.sides)
+  local m = asset_data("assets/anatomy/inguinal_" .. side .. "/manifest.lua")
+  if m.format ~= "trocar-anatomy-1" then
+    error("anatomy: assets/anatomy/inguinal_" .. side .. "/manifest.lua has format '" .. tostring(m.format) ..
+      "', this library reads 'trocar-anatomy-1'", 2)
+  end
+  return m
+end
+
+function M.inguinal(opts)
+  opts = opts or {}
+  local side = opts.side or "right"
+  local defect = opts.defect or "indirect"
+  check_option("side", side, M.sides)
+  check_option("defect", defect, M.defects)
+  local deformable = opts.deformable or {}
+  local m = M.manifest(side)
+  local dir = "assets/anatomy/inguinal_" .. side .. "/"
+  local out = { manifest = m, landmarks = {}, danger = {}, tissues = {} }
+
+  for _, s in ipairs(m.structures) do
+    if s.variant == nil or s.variant == defect then
+      local material = M.materials[s.name]
+      if material == nil then error("anatomy: no material for structure '" .. s.name .. "'", 2) end
+      if s.name == "peritoneum" then
+        -- the rim continues beyond the scene: pinned. A region is one box, so four bands along
+        -- the sheet's edges (m; the drape is a regular grid, its rim nodes lie on the bbox)
+        local lo, hi, e = s.bbox.min, s.bbox.max, 0.0005
+        local bands = {
+          rim_south = { { lo[1] - e, lo[2] - e }, { hi[1] + e, lo[2] + e } },
+          rim_north = { { lo[1] - e, hi[2] - e }, { hi[1] + e, hi[2] + e } },
+          rim_west = { { lo[1] - e, lo[2] - e }, { lo[1] + e, hi[2] + e } },
+          rim_east = { { hi[1] - e, lo[2] - e }, { hi[1] + e, hi[2] + e } },
+        }
+        local rim = {}
+        for _, name in ipairs({ "rim_south", "rim_north", "rim_west", "rim_east" }) do
+          local b = bands[name]
+          region("peritoneum_" .. name) { tissue = "peritoneum",
+            box = { min = { b[1][1], b[1][2], -1 }, max = { b[2][1], b[2][2], 1 } } }
+          rim[#rim + 1] = "peritoneum_" .. name
+        end
+        local def = {
+          material = material, model = "wang-ch6", mesh = dir .. s.surface, color = s.color,
+          fixed = rim, gravity_scale = 0, substeps = 4, contact_damping = 0.001,
+        }
+        for k, v in pairs(opts.peritoneum or {}) do def[k] = v end
+        tissue "peritoneum" (def)
+      elseif deformable[s.name] then
+        tissue(s.name) {
+          material = material, model = s.volume_mesh and "wang-ch7" or "wang-ch5",
+          mesh = dir .. (s.volume_mesh or s.surface), color = s.color, gravity_scale = 0,
+        }
+      else
+        -- rigid: every node pinned; a surface sheet is enough for the view and for contact
+        tissue(s.name) {
+          material = material, model = "rigid", mesh = dir .. s.surface,
+          fixed = ALL, color = s.color, collide = opts.collide_rigid == true,
+        }
+      end
+      out.tissues[#out.tissues + 1] = s.name
+    end
+  end
+
+  for _, r in ipairs(m.regions) do
+    if r.kind ~= "defect" or r.variant == defect then
+      region(r.name) {
+        kind = r.kind, label = M.labels[r.name] or r.name,
+        sphere = { center = r.centre, radius = r.radius },
+      }
+      if r.kind == "landmark" then out.landmarks[#out.landmarks + 1] = r.name end
+      if r.kind == "danger" then out.danger[#out.danger + 1] = r.name end
+      if r.kind == "defect" then out.defect_region = r.name end
+    end
+  end
+  return out
+end
+
+-- The peritoneum's rest height (z, m) over the point (x, y), from the drape grid the manifest
+-- carries (bilinear; clamped to the sheet).
+function M.sheet_height(scene, x, y)
+  local d = scene.manifest.drape
+  local fx = math.max(0, math.min(d.nx - 1.000001, (x - d.origin[1]) / d.spacing))
+  local fy = math.max(0, math.min(d.ny - 1.000001, (y - d.origin[2]) / d.spacing))
+  local i, j = math.floor(fx), math.floor(fy)
+  local u, v = fx - i, fy - j
+  local function z(a, b) return d.z[1 + a + d.nx * b] end
+  return (1 - u) * (1 - v) * z(i, j) + u * (1 - v) * z(i + 1, j) + (1 - u) * v * z(i, j + 1) + u * v * z(i + 1, j + 1)
+end
+
+-- The highest point of the sheet, m (a safe travel height lies above it).
+function M.sheet_top(scene)
+  local top = -math.huge
+  for _, z in ipairs(scene.manifest.drape.z) do top = math.max(top, z) end
+  return top
+end
+
+-- The manifest's region by name.
+function M.region(scene, name)
+  for _, r in ipairs(scene.manifest.regions) do
+    if r.name == name then return r end
+  end
+  error("anatomy: no region '" .. name .. "'", 2)
+end
+
+-- The distance (m) from (x, y) to a region's centre seen from the scope (projected on x-y), and
+-- the region's radius. In this phantom the triangles of doom and pain stand steeply (the vas and
+-- the spermatic vessels rise above the iliac vessels) and the draped peritoneum tents 3-5 cm above
+-- them, so a tool on the peritoneum is judged by where it is seen, not by a 3D distance.
+function M.footprint(scene, name, x, y)
+  local r = M.region(scene, name)
+  return math.sqrt((x - r.centre[1]) ^ 2 + (y - r.centre[2]) ^ 2), r.radius
+end
+
+return M
