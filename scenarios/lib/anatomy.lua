@@ -11,8 +11,9 @@
 --     out): rigid by default (all nodes pinned; bone, ligaments and the wall do not move in a
 --     landmark drill), or deformable when listed in `deformable` (their tet volumes, or their
 --     surfaces as sheets);
---   * loose areolar tissue as attachments of the peritoneum to the rigid fascia under it (not yet
---     breakable: the dissection issue adds that);
+--   * no areolar attachments yet: the draped sheet is tented 1.6-6 cm above the fascia in this
+--     phantom (docs/anatomy.md, limits), so there is nothing to attach it to; the dissection issue
+--     adds breakable ones once the sheet lies on the structures;
 --   * one region per named region of the manifest, with its kind (landmark, danger, defect, mpo)
 --     and a display label; the defect region only for the chosen defect.
 -- Options: side ("right" | "left"), defect ("indirect" | "direct" | "femoral"), deformable (a set
