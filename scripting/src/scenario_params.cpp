@@ -32,7 +32,7 @@ constexpr int kMaxChoices = 32;
 // Raises `msg` as a Lua error; luaL_error prefixes the calling chunk's file:line (the line of the
 // `param` declaration). No C++ object with a destructor may be alive in the caller when this runs
 // (luaL_error jumps), so the callers format into fixed buffers.
-[[noreturn]] int raise(lua_State* L, const char* /*src*/, int /*line*/, const char* msg) {
+[[noreturn]] int raise(lua_State* L, const char* msg) {
   luaL_error(L, "%s", msg);
   std::abort();  // not reached: luaL_error does not return
 }
@@ -78,7 +78,7 @@ int param_body(lua_State* L) {
   if (lua_type(L, 1) != LUA_TTABLE) {
     std::snprintf(msg, sizeof msg, "param '%s' needs a table: param \"%s\" { default = ... }", name,
                   name);
-    raise(L, src, line, msg);
+    raise(L, msg);
   }
   lua_settop(L, 1);
   // unknown keys, with a suggestion (the schema lists the keys, as for every declaration)
@@ -94,7 +94,7 @@ int param_body(lua_State* L) {
       std::snprintf(msg, sizeof msg,
                     "param '%s': unknown key '%s' (keys: default, choices, min, max, description)",
                     name, key ? key : "(not a string)");
-      raise(L, src, line, msg);
+      raise(L, msg);
     }
   }
   lua_getfield(L, 1, "default");  // 2
@@ -102,16 +102,16 @@ int param_body(lua_State* L) {
   if (def_type != LUA_TSTRING && def_type != LUA_TNUMBER && def_type != LUA_TBOOLEAN) {
     std::snprintf(msg, sizeof msg, "param '%s': 'default' must be a string, a number or a boolean",
                   name);
-    raise(L, src, line, msg);
+    raise(L, msg);
   }
   if (def_type == LUA_TNUMBER && !std::isfinite(lua_tonumber(L, 2))) {
     std::snprintf(msg, sizeof msg, "param '%s': 'default' must be finite", name);
-    raise(L, src, line, msg);
+    raise(L, msg);
   }
   if (def_type == LUA_TSTRING && lua_rawlen(L, 2) > kMaxValueBytes) {
     std::snprintf(msg, sizeof msg, "param '%s': 'default' is longer than %zu bytes", name,
                   kMaxValueBytes);
-    raise(L, src, line, msg);
+    raise(L, msg);
   }
   lua_getfield(L, 1, "choices");  // 3
   int n_choices = 0;
@@ -122,14 +122,14 @@ int param_body(lua_State* L) {
           msg, sizeof msg,
           "param '%s': 'choices' must be a list of 1 to %d strings, with a string default", name,
           kMaxChoices);
-      raise(L, src, line, msg);
+      raise(L, msg);
     }
     for (int i = 1; i <= n_choices; ++i) {
       if (lua_rawgeti(L, 3, i) != LUA_TSTRING || lua_rawlen(L, -1) > kMaxValueBytes) {
         std::snprintf(msg, sizeof msg,
                       "param '%s': choices[%d] must be a string of at most %zu bytes", name, i,
                       kMaxValueBytes);
-        raise(L, src, line, msg);
+        raise(L, msg);
       }
       lua_pop(L, 1);
     }
@@ -143,7 +143,7 @@ int param_body(lua_State* L) {
         std::snprintf(msg, sizeof msg,
                       "param '%s': '%s' must be a finite number, with a number default", name,
                       bound);
-        raise(L, src, line, msg);
+        raise(L, msg);
       }
       (bound[1] == 'i' ? lo : hi) = lua_tonumber(L, -1);
     }
@@ -151,12 +151,12 @@ int param_body(lua_State* L) {
   }
   if (lo > hi) {
     std::snprintf(msg, sizeof msg, "param '%s': min %g is above max %g", name, lo, hi);
-    raise(L, src, line, msg);
+    raise(L, msg);
   }
   lua_getfield(L, 1, "description");  // 4
   if (!lua_isnil(L, 4) && lua_type(L, 4) != LUA_TSTRING) {
     std::snprintf(msg, sizeof msg, "param '%s': 'description' must be a string", name);
-    raise(L, src, line, msg);
+    raise(L, msg);
   }
 
   // the value: given by the host, else the default
@@ -168,7 +168,7 @@ int param_body(lua_State* L) {
       std::snprintf(msg, sizeof msg, "param '%s': the value '%.64s' is not a %s", name,
                     lua_tostring(L, 6),
                     def_type == LUA_TNUMBER ? "finite number" : "boolean (true or false)");
-      raise(L, src, line, msg);
+      raise(L, msg);
     }
   } else {
     lua_pushvalue(L, 2);  // 7
@@ -194,13 +194,13 @@ int param_body(lua_State* L) {
       }
       std::snprintf(msg, sizeof msg, "param '%s': '%.64s' is not one of its choices (%s)%s", name,
                     lua_tostring(L, 7), list, given ? "" : " (the default)");
-      raise(L, src, line, msg);
+      raise(L, msg);
     }
   }
   if (def_type == LUA_TNUMBER && (lua_tonumber(L, 7) < lo || lua_tonumber(L, 7) > hi)) {
     std::snprintf(msg, sizeof msg, "param '%s': %g is outside [%g, %g]%s", name, lua_tonumber(L, 7),
                   lo, hi, given ? "" : " (the default)");
-    raise(L, src, line, msg);
+    raise(L, msg);
   }
 
   // record the declaration: { name, type, value, default, choices, min, max, description, given,
@@ -214,12 +214,12 @@ int param_body(lua_State* L) {
     lua_pop(L, 2);
     if (twice) {
       std::snprintf(msg, sizeof msg, "param '%s' is declared twice", name);
-      raise(L, src, line, msg);
+      raise(L, msg);
     }
   }
   if (count >= kMaxParams) {
     std::snprintf(msg, sizeof msg, "more than %d params", kMaxParams);
-    raise(L, src, line, msg);
+    raise(L, msg);
   }
   lua_createtable(L, 0, 11);
   lua_pushstring(L, name);
