@@ -49,6 +49,11 @@ using detail::unix_now;
 
 std::string Store::default_path() {
   if (const char* p = std::getenv("TROCAR_DB"); p && *p) return p;
+  return local_default_path();
+}
+
+std::string Store::local_default_path() {
+  if (const char* p = std::getenv("TROCAR_LOCAL_DB"); p && *p) return p;
   if (const char* x = std::getenv("XDG_DATA_HOME"); x && *x)
     return std::string(x) + "/trocar/sessions.db";
   if (const char* h = std::getenv("HOME"); h && *h)

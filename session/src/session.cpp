@@ -255,6 +255,15 @@ Result<SessionResult> run_session(Scenario& scenario, const SessionOptions& opti
     metrics::RecorderSettings rs;
     rs.sample_capacity = 1u << 16;
     auto rec = metrics::Recorder::start(res.db_path, def, rs);
+    if (!rec.ok() && options.offline_fallback && metrics::is_server_target(res.db_path)) {
+      // an offline station: the session is recorded locally and uploaded later, never lost
+      const std::string local = metrics::Store::local_default_path();
+      say(MessageKind::kWarning, "cannot record to " + metrics::redact_target(res.db_path) + " (" +
+                                     rec.error().message() + "); recording to the local file " + local +
+                                     " instead: upload it later with trocar sync --from " + local + " --to SERVER");
+      res.db_path = local;
+      rec = metrics::Recorder::start(res.db_path, def, rs);
+    }
     if (!rec.ok()) return make_error(metrics::redact_target(res.db_path), "cannot record the session: " + rec.error().message());
     recorder = std::move(rec.value());
     res.session_id = recorder->session_id();

@@ -207,3 +207,30 @@ TEST_CASE("robust 2: sim.emit sizes are bounded and charged at run time", "[robu
   const std::string flood = run_with("for i = 1, 200000 do sim.emit('x') end");
   CHECK((contains(flood, "more than 100000 events") || contains(flood, "instruction budget")));
 }
+
+TEST_CASE("institution: a station that cannot reach its server records locally and says so", "[session][store]") {
+  TempDb local;  // the station's local file
+  const std::string sockets = std::filesystem::path(local.path).parent_path().string();  // no server here
+  ::setenv("TROCAR_LOCAL_DB", local.path.c_str(), 1);
+  auto s = tutorial();
+  SessionOptions o = quiet("host=" + sockets + " dbname=trocar user=alice password=s3cr3t connect_timeout=2");
+  std::string said;
+  o.print = [&](const std::string& line) { said += line + "\n"; };
+  auto r = run_session(*s, o);
+  REQUIRE(r.ok());
+  INFO(said);
+  CHECK(r->db_path == local.path);
+  CHECK(contains(said, "recording to the local file " + local.path));
+  CHECK(contains(said, "trocar sync --from"));
+  CHECK_FALSE(contains(said, "s3cr3t"));
+  auto store = metrics::Store::open(local.path);
+  REQUIRE(store.ok());
+  auto info = store->session(r->session_id);
+  REQUIRE(info.ok());
+  CHECK(info->outcome == r->outcome);
+  // a host that wants the server or nothing
+  o.offline_fallback = false;
+  auto refused = run_session(*s, o);
+  CHECK_FALSE(refused.ok());
+  ::unsetenv("TROCAR_LOCAL_DB");
+}

@@ -142,6 +142,10 @@ class Store {
   /// $TROCAR_DB if set, else $XDG_DATA_HOME/trocar/sessions.db, else
   /// $HOME/.local/share/trocar/sessions.db, else ./trocar-sessions.db.
   static std::string default_path();
+  /// The station's local SQLite file, whatever $TROCAR_DB says: $TROCAR_LOCAL_DB if set, else
+  /// $XDG_DATA_HOME/trocar/sessions.db, else $HOME/.local/share/trocar/sessions.db, else
+  /// ./trocar-sessions.db. An offline station records here (docs/institution.md).
+  static std::string local_default_path();
 
   Store(Store&& other) noexcept;
   Store& operator=(Store&& other) noexcept;

@@ -42,6 +42,10 @@ struct SessionOptions {
   std::string trainee = "anonymous";
   std::string db_path = "";       // "" = the metrics store's default path; "none" = do not store
   bool realtime = false;
+  /// A server database (`postgresql://...`) that cannot be opened: record to the station's local
+  /// SQLite file (metrics::Store::local_default_path()) instead, saying so, so that no session is
+  /// lost; `trocar sync` uploads it later. false: the session does not run.
+  bool offline_fallback = true;
   double progress_interval = 2.0; // s of simulated time between progress lines; 0 = none
   std::function<void(const std::string&)> print;  // every line for the user; null = stdout
   /// Every line for the user with its kind; when set it is called instead of `print`.
