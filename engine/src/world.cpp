@@ -204,10 +204,19 @@ Result<World> create_world(WorldDef def) {
       for (float c : td.display_color)
         if (!(c >= 0.0f && c <= 1.0f))
           return obj_error("tissue", td.name, i, "display_color components must be in [0, 1]");
+    if (const std::size_t nuv = td.appearance.uv.size(); nuv != 0) {
+      if (nuv != 2 * td.model.node_rest_pos.size())
+        return obj_error("tissue", td.name, i,
+                         "appearance.uv has " + std::to_string(nuv) + " values, expected 2 per node (" +
+                             std::to_string(2 * td.model.node_rest_pos.size()) + ")");
+      for (float c : td.appearance.uv)
+        if (!std::isfinite(c)) return obj_error("tissue", td.name, i, "appearance.uv has a NaN or infinite value");
+    }
     const std::pair<const Bound*, double> numbers[] = {
         {&L::tissue.contact_stiffness, td.contact_stiffness}, {&L::tissue.contact_damping, td.contact_damping},
         {&L::tissue.contact_margin, td.contact_margin},       {&L::tissue.tear_strain, td.tear_strain},
-        {&L::tissue.tear_duration, td.tear_duration}};
+        {&L::tissue.tear_duration, td.tear_duration},         {&L::tissue.opacity, td.appearance.opacity},
+        {&L::tissue.specular, td.appearance.specular},        {&L::tissue.texture_scale, td.appearance.texture_scale}};
     for (const auto& [b, v] : numbers)
       if (auto m = out_of_bound(*b, v)) return obj_error("tissue", td.name, i, *m);
   }
@@ -328,6 +337,9 @@ Result<World> create_world(WorldDef def) {
     t.guard_settings = td.guard_settings;
     t.gravity_scale = td.gravity_scale;
     for (int c = 0; c < 3; ++c) t.display_color[c] = td.display_color[c];
+    t.appearance = td.appearance;  // a copy: def() keeps what the host gave
+    if (t.appearance.uv.empty())
+      t.appearance.uv = planar_texture_coords(t.model.node_rest_pos, t.appearance.texture_scale);
     t.collide = td.collide;
     t.contact_stiffness = td.contact_stiffness;
     t.contact_damping = td.contact_damping;
@@ -847,6 +859,10 @@ void World::fill_render_snapshot(RenderSnapshot& out) const {
       s.triangles.assign(t.model.surface_triangles.begin(), t.model.surface_triangles.end());
     s.node_strain.assign(t.node_strain.begin(), t.node_strain.end());
     for (int c = 0; c < 3; ++c) s.display_color[c] = t.display_color[c];
+    if (s.appearance.uv.size() != t.appearance.uv.size() || s.appearance.texture != t.appearance.texture)
+      s.appearance = t.appearance;  // static: copied on the first fill
+    s.appearance.opacity = t.appearance.opacity;
+    s.appearance.specular = t.appearance.specular;
   }
   out.instruments.resize(w.instruments.size());
   for (std::size_t i = 0; i < w.instruments.size(); ++i) {
@@ -860,6 +876,7 @@ void World::fill_render_snapshot(RenderSnapshot& out) const {
     s.tip = inst.pose.tip;
     s.jaw_tip[0] = inst.pose.jaw_tip[0];
     s.jaw_tip[1] = inst.pose.jaw_tip[1];
+    s.jaw_plane_normal = inst.pose.jaw_plane_normal;
     s.shaft_radius = inst.def.shaft_radius;
     s.jaw_radius = inst.def.jaw_radius;
     s.jaw_closed = inst.pose.jaw_closed;

@@ -120,6 +120,7 @@ struct TissueRuntime {
   std::optional<StepGuard> guard;          // built on the first step (allocates then only)
   double gravity_scale = 1.0;
   float display_color[3] = {-1.0f, -1.0f, -1.0f};  // TissueDef::display_color, for snapshots
+  TissueAppearance appearance;              // TissueDef::appearance with uv filled, for snapshots
   bool collide = true;
   double contact_stiffness = 0, contact_damping = 0, contact_margin = 0;
   double node_radius = 0.0;                 // m, contact sphere radius of a sample (node or centroid)

@@ -96,6 +96,10 @@ std::vector<Probe> probes() {
   key(L::tissue.contact_margin, "@TIS@", "contact_margin", [](WorldDef& w, double v) { w.tissues[0].contact_margin = v; });
   key(L::tissue.tear_strain, "@TIS@", "tear_strain", [](WorldDef& w, double v) { w.tissues[0].tear_strain = v; });
   key(L::tissue.tear_duration, "@TIS@", "tear_duration", [](WorldDef& w, double v) { w.tissues[0].tear_duration = v; });
+  key(L::tissue.opacity, "@TIS@", "opacity", [](WorldDef& w, double v) { w.tissues[0].appearance.opacity = v; });
+  key(L::tissue.specular, "@TIS@", "specular", [](WorldDef& w, double v) { w.tissues[0].appearance.specular = v; });
+  key(L::tissue.texture_scale, "@TIS@", "texture_scale",
+      [](WorldDef& w, double v) { w.tissues[0].appearance.texture_scale = v; });
   mat(L::material.E, "young_modulus", [](Material& m, double v) { m.young_modulus = v; });
   mat(L::material.nu, "poisson_ratio", [](Material& m, double v) { m.poisson_ratio = v; });
   mat(L::material.density, "density", [](Material& m, double v) { m.density = v; });

@@ -83,6 +83,14 @@ struct TissueLimits {
   /// How long the strain must stay over tear_strain; a session lasts minutes, 10 s is the most
   /// that still means "torn".
   Bound tear_duration{"tear_duration", 0.0, 10.0, false, false, "s", "time the strain must stay over tear_strain"};
+  /// Display only (TissueAppearance): 0 is invisible, 1 opaque.
+  Bound opacity{"opacity", 0.0, 1.0, false, false, "", "1 = opaque, less is translucent (display only)"};
+  /// Display only: 0 matt, 1 the strongest highlight (wet serosa).
+  Bound specular{"specular", 0.0, 1.0, false, false, "", "strength of the specular highlight (display only)"};
+  /// Display only: the length of tissue one texture repeat covers. 0.1 mm is below any texture
+  /// detail a scope resolves; 1 m is larger than the operating field. Keeps the texture coordinates
+  /// of a 10 m coordinate finite and fine enough in single precision.
+  Bound texture_scale{"texture_scale", 1e-4, 1.0, false, false, "m", "tissue length of one texture repeat (display only)"};
 };
 
 /// TissueAttachmentDef (attachment "name" {}).

@@ -3,7 +3,7 @@
 // must fit a size cap, and running out of memory is an error, never an abort.
 //
 // Limits (docs/security.md): scenario and library Lua files 4 MiB, keyframe CSVs 16 MiB, meshes
-// 256 MiB. A file that grows while it is read is cut at the cap and refused.
+// 256 MiB, textures 32 MiB. A file that grows while it is read is cut at the cap and refused.
 #pragma once
 
 #include <cstddef>
@@ -16,6 +16,7 @@ namespace trocar {
 inline constexpr std::size_t kMaxScriptBytes = std::size_t{4} << 20;   // Lua scenario/library files
 inline constexpr std::size_t kMaxCsvBytes = std::size_t{16} << 20;     // keyframe CSVs
 inline constexpr std::size_t kMaxMeshBytes = std::size_t{256} << 20;   // Gmsh / surface meshes
+inline constexpr std::size_t kMaxTextureBytes = std::size_t{32} << 20;  // PNG textures (display only)
 
 /// Checks that `path` is a regular file of at most `max_bytes` bytes. `what` names the input in
 /// the message ("scenario file", "mesh"). Does not open the file.

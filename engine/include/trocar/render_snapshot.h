@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "trocar/tissue_appearance.h"
 #include "trocar/tissue_model.h"
 #include "trocar/vec3.h"
 
@@ -20,6 +21,7 @@ struct TissueSnapshot {
   std::vector<Triangle> triangles;       // (ntri) surface triangles (static; copied on first fill)
   std::vector<float> node_strain;        // (nnode) max |strain| of the springs at each node, for colouring
   float display_color[3] = {-1.0f, -1.0f, -1.0f};  // TissueDef::display_color (negative: unset)
+  TissueAppearance appearance;           // TissueDef::appearance, uv always filled (static; copied on first fill)
 };
 
 struct InstrumentSnapshot {
@@ -27,6 +29,7 @@ struct InstrumentSnapshot {
   std::uint8_t kind = 0;                 // InstrumentKind as an integer
   Vec3 port, handle, hinge, tip;         // m
   Vec3 jaw_tip[2];                       // m
+  Vec3 jaw_plane_normal{0.0, 0.0, 1.0};  // unit normal of the plane the jaws open in (their width axis)
   double shaft_radius = 0.0;             // m
   double jaw_radius = 0.0;               // m
   bool jaw_closed = false;

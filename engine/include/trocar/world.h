@@ -68,6 +68,7 @@
 #include "trocar/result.h"
 #include "trocar/step.h"
 #include "trocar/step_guard.h"
+#include "trocar/tissue_appearance.h"
 #include "trocar/tissue_model.h"
 #include "trocar/tissue_state.h"
 #include "trocar/vec3.h"
@@ -111,6 +112,8 @@ struct TissueDef {
   /// Display colour for viewers, RGB in [0, 1]; a negative first component (the default) leaves
   /// the choice to the viewer (Trocar's picks one from the tissue's name). Not used by the physics.
   float display_color[3] = {-1.0f, -1.0f, -1.0f};
+  /// Texture, texture coordinates, translucency and gloss for viewers; not used by the physics.
+  TissueAppearance appearance;
   bool collide = true;              // instruments collide with this tissue's surface nodes
   double contact_stiffness = 200.0; // N/m per contacting node (penalty spring)
   double contact_damping = 0.02;    // N*s/m per contacting node
