@@ -27,13 +27,13 @@ Result<SurfaceMesh> load_surface_mesh(const std::string& path, double scale) {
     return make_error(path, "cannot open file (missing or not a regular file)");
   }
   Assimp::Importer importer;
-  // Only positions are used: drop the rest early. Vertices are merged below by exact position
+  // Only positions and the first texture-coordinate channel are used: drop the rest early. Vertices are merged below by exact position
   // across all meshes; assimp's JoinIdenticalVertices is not used because it compares normals
   // (STL corners would stay separate) and silently merges NaN vertices with real ones.
   importer.SetPropertyInteger(
       AI_CONFIG_PP_RVC_FLAGS,
       aiComponent_NORMALS | aiComponent_TANGENTS_AND_BITANGENTS | aiComponent_COLORS |
-          aiComponent_TEXCOORDS | aiComponent_BONEWEIGHTS | aiComponent_ANIMATIONS |
+          aiComponent_BONEWEIGHTS | aiComponent_ANIMATIONS |
           aiComponent_TEXTURES | aiComponent_LIGHTS | aiComponent_CAMERAS | aiComponent_MATERIALS);
   // No FindDegenerates/FindInvalidData: broken input must be reported, not silently repaired.
   const aiScene* scene = importer.ReadFile(
@@ -43,7 +43,11 @@ Result<SurfaceMesh> load_surface_mesh(const std::string& path, double scale) {
   }
 
   // Gather all triangles of all meshes as corner positions.
+  // Texture coordinates count only if every mesh has them (a partly textured file has none).
   std::vector<Vec3> corners;
+  std::vector<float> corner_uv;  // 2 per corner
+  bool textured = scene->mNumMeshes > 0;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) textured = textured && scene->mMeshes[m]->HasTextureCoords(0);
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     const aiMesh* mesh = scene->mMeshes[m];
     for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
@@ -53,6 +57,11 @@ Result<SurfaceMesh> load_surface_mesh(const std::string& path, double scale) {
         const aiVector3D& v = mesh->mVertices[face.mIndices[k]];
         corners.push_back({static_cast<double>(v.x) * scale, static_cast<double>(v.y) * scale,
                            static_cast<double>(v.z) * scale});
+        if (textured) {
+          const aiVector3D& t = mesh->mTextureCoords[0][face.mIndices[k]];
+          corner_uv.push_back(std::isfinite(t.x) ? t.x : 0.0f);  // a NaN coordinate draws as 0
+          corner_uv.push_back(std::isfinite(t.y) ? t.y : 0.0f);
+        }
       }
     }
   }
@@ -84,6 +93,7 @@ Result<SurfaceMesh> load_surface_mesh(const std::string& path, double scale) {
     if (node < 0) {
       node = static_cast<std::int32_t>(out.nodes.size());
       out.nodes.push_back(corners[i]);
+      if (textured) out.uv.insert(out.uv.end(), {corner_uv[2 * i], corner_uv[2 * i + 1]});
     }
     out.triangles[i / 3].v[i % 3] = node;
   }

@@ -16,6 +16,9 @@ namespace trocar {
 struct SurfaceMesh {
   std::vector<Vec3> nodes;          // m (after `scale`)
   std::vector<Triangle> triangles;
+  /// (2 x nodes) texture coordinates u, v from the file's first channel, or empty if the file has
+  /// none. Where merged corners disagree (a texture seam) the node keeps its first corner's.
+  std::vector<float> uv;
 };
 
 struct VolumeMesh {
