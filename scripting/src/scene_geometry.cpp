@@ -26,7 +26,7 @@ bool with_sub(const DeclReader& r, const char* key, const char* kind, std::vecto
 }  // namespace
 
 bool build_geometry(const DeclReader& r, const SceneContext& ctx, std::vector<Problem>* problems,
-                    TissueModel* out) {
+                    TissueModel* out, std::vector<float>* uv) {
   const std::string& what = r.what();
   int builders = 0;
   for (const char* k : {"mesh", "chain", "grid", "equilateral", "cubic", "bcc"}) builders += r.has(k);
@@ -66,7 +66,8 @@ bool build_geometry(const DeclReader& r, const SceneContext& ctx, std::vector<Pr
         r.problem(what + ": " + sm.error().message());
         return false;
       }
-      m = build_triangle_mesh(sm->nodes, sm->triangles, rel);
+      m = build_triangle_mesh(sm->nodes, sm->triangles, rel);  // keeps the node order
+      if (uv) *uv = std::move(sm->uv);
     }
     have = true;
   }

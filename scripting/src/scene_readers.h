@@ -58,8 +58,13 @@ void read_tissue(ScenePass& p, const Decl& d, std::size_t index);
 /// A tissue's `fixed` key: pins the nodes it selects (after the regions are placed).
 void read_fixed(ScenePass& p, const std::string& tissue, const Decl& d);
 /// Builds the geometry of one tissue. Returns false (with problems) if it cannot.
+/// `uv` (optional) receives the mesh file's texture coordinates, 2 per node (empty if it has none).
 bool build_geometry(const DeclReader& r, const SceneContext& ctx, std::vector<Problem>* problems,
-                    TissueModel* out);
+                    TissueModel* out, std::vector<float>* uv = nullptr);
+/// A tissue's display keys (texture, texture_scale, opacity, specular; scene_appearance.cpp); a
+/// mesh's `mesh_uv` is kept if it has 2 values per node.
+void read_appearance(const DeclReader& r, const SceneContext& ctx, std::vector<float> mesh_uv,
+                     std::size_t node_count, TissueAppearance* out);
 /// attachment "name" {}: node pairs between two tissues.
 void read_attachment(ScenePass& p, const Decl& d);
 /// port "name" {}.

@@ -206,7 +206,10 @@ void read_tissue(ScenePass& p, const Decl& d, std::size_t di) {
 
   // geometry and parameters
   TissueModel model;
-  if (build_geometry(r, ctx, problems, &model) && mat_ok && scheme_ok) {
+  std::vector<float> mesh_uv;
+  const bool geometry_ok = build_geometry(r, ctx, problems, &model, &mesh_uv);
+  read_appearance(r, ctx, std::move(mesh_uv), model.node_rest_pos.size(), &td.appearance);
+  if (geometry_ok && mat_ok && scheme_ok) {
     for (Vec3& q : model.node_rest_pos) q += origin;
     model.name = d.name;
     // create_world bounds every rest node (a mesh's scale or a builder's spacing can put them far)
