@@ -57,11 +57,12 @@ if(TROCAR_WITH_SQLITE AND TROCAR_WITH_POSTGRESQL)
 endif()
 
 if(TROCAR_WITH_VTK)
-  # Debian's VTK 9.1; the components the viewer and the plots use.
+  # Debian's VTK 9.1; the components the viewer and the plots use (png: the system libpng VTK
+  # links, for decoding textures safely).
   set(TROCAR_VTK_COMPONENTS
     ChartsCore CommonCore CommonDataModel IOImage InteractionStyle RenderingContext2D
     RenderingContextOpenGL2 RenderingCore RenderingFreeType RenderingOpenGL2 ViewsContext2D
-    FiltersCore FiltersSources RenderingUI
+    FiltersCore FiltersSources RenderingUI png
     # the anatomy asset pipeline (tools/assets): flying edges, texture maps, .vti
     FiltersGeneral FiltersTexture IOCore IOXML)
   find_package(VTK QUIET COMPONENTS ${TROCAR_VTK_COMPONENTS})

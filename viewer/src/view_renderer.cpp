@@ -5,12 +5,11 @@
 #include <vtkActor2D.h>
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
+#include <vtkFloatArray.h>
 #include <vtkImageData.h>
 #include <vtkLight.h>
-#include <vtkLineSource.h>
 #include <vtkMatrix4x4.h>
 #include <vtkNew.h>
-#include <vtkPNGReader.h>
 #include <vtkPNGWriter.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
@@ -23,10 +22,9 @@
 #include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
 #include <vtkSmartPointer.h>
-#include <vtkSphereSource.h>
 #include <vtkTextActor.h>
 #include <vtkTextProperty.h>
-#include <vtkTubeFilter.h>
+#include <vtkTexture.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkWindowToImageFilter.h>
 
@@ -34,13 +32,34 @@
 #include <cmath>
 #include <cstdio>
 
+#include "instrument_model.h"
+#include "png_decode.h"
+#include "scope_mask.h"
+#include "tissue_texture.h"
+#include "trocar/viewer/texture.h"
+
 namespace trocar::viewer {
 
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kPortRadius = 0.004;   // m, drawn port ring size
 constexpr double kRegionPointPx = 9.0;  // px, region node sphere size
+
+// The scope's light: a lamp at the lens with quadratic falloff 1 / (c + q d^2), normalised to 1 at
+// kLightDistance (m, a typical working distance), with a floor c so nothing near the lens burns
+// out; a cone of kLightCone degrees (half angle) with the exponent kLightExponent darkens the edge
+// of the field as a fibre-optic light does. The headlight stays as a weak fill (no falloff).
+constexpr double kLightDistance = 0.12;     // m
+constexpr double kLightFloor = 0.25;        // c, dimensionless
+constexpr double kLightCone = 75.0;         // degrees, half angle
+constexpr double kLightExponent = 1.5;
+constexpr double kLightIntensity = 0.9;
+constexpr double kLightColour[3] = {1.0, 0.97, 0.92};  // a slightly warm white (LED / xenon)
+constexpr double kFillIntensity = 0.2;      // the headlight
+
+// Tissue surfaces: wet serosa is a tight, bright highlight over a diffuse base.
+constexpr double kTissueAmbient = 0.08, kTissueDiffuse = 0.9;
+constexpr double kTissueSpecularPower = 60.0;
 
 template <class T>
 using Ptr = vtkSmartPointer<T>;
@@ -53,21 +72,11 @@ struct TissueActor {
   Ptr<vtkPolyData> poly;
   Ptr<vtkPoints> points;
   Ptr<vtkUnsignedCharArray> colours;
+  Ptr<vtkFloatArray> tcoords;
   Ptr<vtkPolyDataNormals> normals;
   Ptr<vtkActor> actor;
   double rgb[3] = {1, 1, 1};
   std::size_t ntri = 0;
-};
-
-struct Tube {
-  Ptr<vtkLineSource> line;
-  Ptr<vtkTubeFilter> tube;
-  Ptr<vtkActor> actor;
-};
-
-struct InstrumentActor {
-  Tube shaft, jaw[2];
-  Ptr<vtkActor> port;
 };
 
 struct RegionActor {
@@ -124,41 +133,19 @@ Ptr<vtkTextActor> make_text(vtkRenderer* ren, int size, int justification, int v
   return t;
 }
 
-Tube make_tube(vtkRenderer* ren, const double rgb[3], double specular) {
-  Tube t;
-  t.line = Ptr<vtkLineSource>::New();
-  t.tube = Ptr<vtkTubeFilter>::New();
-  t.tube->SetInputConnection(t.line->GetOutputPort());
-  t.tube->SetNumberOfSides(24);
-  t.tube->CappingOn();
-  auto mapper = Ptr<vtkPolyDataMapper>::New();
-  mapper->SetInputConnection(t.tube->GetOutputPort());
-  t.actor = Ptr<vtkActor>::New();
-  t.actor->SetMapper(mapper);
-  t.actor->GetProperty()->SetColor(rgb[0], rgb[1], rgb[2]);
-  t.actor->GetProperty()->SetSpecular(specular);
-  t.actor->GetProperty()->SetSpecularPower(40.0);
-  t.actor->GetProperty()->SetInterpolationToGouraud();
-  ren->AddActor(t.actor);
-  return t;
-}
-
-void set_tube(Tube& t, const Vec3& a, const Vec3& b, double radius) {
-  t.line->SetPoint1(a.x, a.y, a.z);
-  t.line->SetPoint2(b.x, b.y, b.z);
-  t.tube->SetRadius(std::max(radius, 1e-5));
-}
-
 }  // namespace
 
 struct SceneRenderer::Impl {
   ViewOptions opt;
   Ptr<vtkRenderWindow> window;
   Ptr<vtkRenderer> renderer;
-  Ptr<vtkLight> headlight;
+  Ptr<vtkLight> headlight, scope_light;
+  Ptr<vtkTexture> serosa;  // the procedural default, shared by the tissues without a texture file
   std::vector<TissueActor> tissues;
-  std::vector<InstrumentActor> instruments;
+  std::vector<detail::InstrumentModel> instruments;
   std::vector<RegionActor> regions;
+  detail::ScopeMask mask;
+  std::vector<std::string> warnings;
   Ptr<vtkTextActor> title, instruction, clock, messages, score, gauge_label;
   Rect2D gauge_bg, gauge_fill, gauge_mark;
   bool built = false;
@@ -169,6 +156,7 @@ struct SceneRenderer::Impl {
   void update_regions(const RenderSnapshot& s);
   void update_camera(const RenderSnapshot& s);
   void update_hud(const HudInfo& h);
+  void build_tissue(const TissueSnapshot& s, std::size_t index);
   bool region_wanted(const std::string& name) const {
     for (const std::string& r : opt.regions)
       if (r == "all" || r == name) return true;
@@ -189,9 +177,22 @@ SceneRenderer::SceneRenderer(const ViewOptions& options) : impl_(std::make_uniqu
   m.renderer->TwoSidedLightingOn();  // sheets are seen from both sides
   m.renderer->AutomaticLightCreationOff();
   m.headlight = Ptr<vtkLight>::New();
-  m.headlight->SetLightTypeToHeadlight();  // the scope's light comes from the lens
-  m.headlight->SetIntensity(1.0);
+  m.headlight->SetLightTypeToHeadlight();  // a weak fill from the lens, without falloff
+  m.headlight->SetIntensity(kFillIntensity);
   m.renderer->AddLight(m.headlight);
+  m.scope_light = Ptr<vtkLight>::New();  // placed at the lens with the camera (update_camera)
+  m.scope_light->SetLightTypeToSceneLight();
+  m.scope_light->PositionalOn();
+  m.scope_light->SetConeAngle(kLightCone);
+  m.scope_light->SetExponent(kLightExponent);
+  m.scope_light->SetAttenuationValues(kLightFloor, 0.0, (1.0 - kLightFloor) / (kLightDistance * kLightDistance));
+  m.scope_light->SetColor(kLightColour[0], kLightColour[1], kLightColour[2]);
+  m.scope_light->SetIntensity(kLightIntensity);
+  m.renderer->AddLight(m.scope_light);
+  if (options.ortho) {  // a virtual view from outside (a report's still): even light, no lamp
+    m.headlight->SetIntensity(1.0);
+    m.scope_light->SwitchOff();
+  }
   m.window->AddRenderer(m.renderer);
 }
 
@@ -201,61 +202,9 @@ SceneRenderer::~SceneRenderer() {
 
 void SceneRenderer::Impl::build(const ViewFrame& f) {
   const RenderSnapshot& s = f.snapshot;
-  for (std::size_t i = 0; i < s.tissues.size(); ++i) {
-    TissueActor t;
-    if (s.tissues[i].display_color[0] >= 0.0f) {
-      for (int c = 0; c < 3; ++c) t.rgb[c] = s.tissues[i].display_color[c];
-    } else {
-      tissue_colour(s.tissues[i].name, static_cast<int>(i), t.rgb);
-    }
-    t.points = Ptr<vtkPoints>::New();
-    t.points->SetDataTypeToDouble();
-    t.poly = Ptr<vtkPolyData>::New();
-    t.poly->SetPoints(t.points);
-    t.poly->SetPolys(Ptr<vtkCellArray>::New());
-    t.colours = Ptr<vtkUnsignedCharArray>::New();
-    t.colours->SetNumberOfComponents(3);
-    t.colours->SetName("colour");
-    t.poly->GetPointData()->SetScalars(t.colours);
-    t.normals = Ptr<vtkPolyDataNormals>::New();
-    t.normals->SetInputData(t.poly);
-    t.normals->SplittingOff();       // smooth shading across edges
-    t.normals->ConsistencyOn();
-    t.normals->ComputePointNormalsOn();
-    auto mapper = Ptr<vtkPolyDataMapper>::New();
-    mapper->SetInputConnection(t.normals->GetOutputPort());
-    mapper->SetScalarModeToUsePointData();
-    mapper->SetColorModeToDirectScalars();
-    t.actor = Ptr<vtkActor>::New();
-    t.actor->SetMapper(mapper);
-    vtkProperty* p = t.actor->GetProperty();
-    p->SetInterpolationToGouraud();
-    p->SetAmbient(0.15);
-    p->SetDiffuse(0.85);
-    p->SetSpecular(0.25);  // wet tissue glistens
-    p->SetSpecularPower(30.0);
-    renderer->AddActor(t.actor);
-    tissues.push_back(t);
-  }
-  for (std::size_t i = 0; i < s.instruments.size(); ++i) {
-    InstrumentActor a;
-    a.shaft = make_tube(renderer, ViewColours::shaft, 0.6);
-    a.jaw[0] = make_tube(renderer, ViewColours::jaw, 0.8);
-    a.jaw[1] = make_tube(renderer, ViewColours::jaw, 0.8);
-    auto ring = Ptr<vtkSphereSource>::New();
-    ring->SetRadius(kPortRadius);
-    ring->SetThetaResolution(24);
-    ring->SetPhiResolution(12);
-    const Vec3& c = s.instruments[i].port;
-    ring->SetCenter(c.x, c.y, c.z);
-    auto mapper = Ptr<vtkPolyDataMapper>::New();
-    mapper->SetInputConnection(ring->GetOutputPort());
-    a.port = Ptr<vtkActor>::New();
-    a.port->SetMapper(mapper);
-    a.port->GetProperty()->SetColor(ViewColours::port[0], ViewColours::port[1], ViewColours::port[2]);
-    renderer->AddActor(a.port);
-    instruments.push_back(a);
-  }
+  for (std::size_t i = 0; i < s.tissues.size(); ++i) build_tissue(s.tissues[i], i);
+  instruments.resize(s.instruments.size());
+  for (std::size_t i = 0; i < s.instruments.size(); ++i) instruments[i].build(renderer, s.instruments[i]);
   for (const RegionSnapshot& r : s.regions) {
     RegionActor a;
     if (region_wanted(r.name) && r.tissue >= 0) {
@@ -282,6 +231,9 @@ void SceneRenderer::Impl::build(const ViewFrame& f) {
     }
     regions.push_back(a);
   }
+  // the round field belongs to the scope, not to an orthographic still; before the HUD: 2D actors
+  // draw in order
+  if (opt.scope_mask && !opt.ortho) mask.build(renderer);
   if (opt.hud) {
     const double scale = opt.height / 720.0;
     title = make_text(renderer, static_cast<int>(15 * scale), VTK_TEXT_LEFT, VTK_TEXT_TOP);
@@ -301,6 +253,65 @@ void SceneRenderer::Impl::build(const ViewFrame& f) {
   built = true;
 }
 
+void SceneRenderer::Impl::build_tissue(const TissueSnapshot& s, std::size_t index) {
+  TissueActor t;
+  const TissueAppearance& look = s.appearance;
+  const bool own_colour = s.display_color[0] >= 0.0f;
+  if (own_colour) {
+    for (int c = 0; c < 3; ++c) t.rgb[c] = s.display_color[c];
+  } else {
+    tissue_colour(s.name, static_cast<int>(index), t.rgb);
+  }
+  Ptr<vtkTexture> texture;
+  if (!look.texture.empty()) {
+    std::string error;
+    texture = detail::load_texture(look.texture, &error);
+    if (!texture) {
+      warnings.push_back("tissue '" + s.name + "': " + error + "; drawn with the procedural texture");
+    } else if (!own_colour) {
+      for (double& c : t.rgb) c = 1.0;  // the author's texture carries the colour
+    }
+  }
+  if (!texture) {
+    if (!serosa) serosa = detail::make_texture(serosa_texture(detail::kDefaultTextureSize, 1u));
+    texture = serosa;
+  }
+  t.points = Ptr<vtkPoints>::New();
+  t.points->SetDataTypeToDouble();
+  t.poly = Ptr<vtkPolyData>::New();
+  t.poly->SetPoints(t.points);
+  t.poly->SetPolys(Ptr<vtkCellArray>::New());
+  t.colours = Ptr<vtkUnsignedCharArray>::New();
+  t.colours->SetNumberOfComponents(3);
+  t.colours->SetName("colour");
+  t.poly->GetPointData()->SetScalars(t.colours);
+  t.tcoords = Ptr<vtkFloatArray>::New();  // static: filled once with the points (update_tissues)
+  t.tcoords->SetNumberOfComponents(2);
+  t.tcoords->SetName("uv");
+  t.poly->GetPointData()->SetTCoords(t.tcoords);
+  t.normals = Ptr<vtkPolyDataNormals>::New();
+  t.normals->SetInputData(t.poly);
+  t.normals->SplittingOff();  // smooth shading across edges
+  t.normals->ConsistencyOn();
+  t.normals->ComputePointNormalsOn();
+  auto mapper = Ptr<vtkPolyDataMapper>::New();
+  mapper->SetInputConnection(t.normals->GetOutputPort());
+  mapper->SetScalarModeToUsePointData();
+  mapper->SetColorModeToDirectScalars();
+  t.actor = Ptr<vtkActor>::New();
+  t.actor->SetMapper(mapper);
+  t.actor->SetTexture(texture);  // multiplies the lit vertex colour
+  vtkProperty* p = t.actor->GetProperty();
+  p->SetInterpolationToGouraud();
+  p->SetAmbient(kTissueAmbient);
+  p->SetDiffuse(kTissueDiffuse);
+  p->SetSpecular(std::clamp(look.specular, 0.0, 1.0));
+  p->SetSpecularPower(kTissueSpecularPower);
+  p->SetOpacity(std::clamp(look.opacity, 0.0, 1.0));
+  renderer->AddActor(t.actor);
+  tissues.push_back(t);
+}
+
 void SceneRenderer::Impl::update_tissues(const RenderSnapshot& s) {
   for (std::size_t i = 0; i < s.tissues.size() && i < tissues.size(); ++i) {
     const TissueSnapshot& ts = s.tissues[i];
@@ -309,6 +320,14 @@ void SceneRenderer::Impl::update_tissues(const RenderSnapshot& s) {
     if (t.points->GetNumberOfPoints() != n) {
       t.points->SetNumberOfPoints(n);
       t.colours->SetNumberOfTuples(n);
+      t.tcoords->SetNumberOfTuples(n);
+      const std::vector<float>& uv = ts.appearance.uv;
+      for (vtkIdType k = 0; k < n; ++k) {
+        const std::size_t j = 2 * static_cast<std::size_t>(k);
+        const float c[2] = {j + 1 < uv.size() ? uv[j] : 0.0f, j + 1 < uv.size() ? uv[j + 1] : 0.0f};
+        t.tcoords->SetTypedTuple(k, c);
+      }
+      t.tcoords->Modified();
     }
     for (vtkIdType k = 0; k < n; ++k) {
       const Vec3& p = ts.pos[static_cast<std::size_t>(k)];
@@ -337,12 +356,8 @@ void SceneRenderer::Impl::update_tissues(const RenderSnapshot& s) {
 }
 
 void SceneRenderer::Impl::update_instruments(const RenderSnapshot& s) {
-  for (std::size_t i = 0; i < s.instruments.size() && i < instruments.size(); ++i) {
-    const InstrumentSnapshot& is = s.instruments[i];
-    InstrumentActor& a = instruments[i];
-    set_tube(a.shaft, is.handle, is.hinge, is.shaft_radius);
-    for (int k = 0; k < 2; ++k) set_tube(a.jaw[k], is.hinge, is.jaw_tip[k], is.jaw_radius);
-  }
+  for (std::size_t i = 0; i < s.instruments.size() && i < instruments.size(); ++i)
+    instruments[i].update(s.instruments[i]);
 }
 
 void SceneRenderer::Impl::update_regions(const RenderSnapshot& s) {
@@ -392,6 +407,12 @@ void SceneRenderer::Impl::update_camera(const RenderSnapshot& s) {
   cam->SetViewUp(up.x, up.y, up.z);
   cam->SetViewAngle(fov * 180.0 / kPi);
   cam->SetClippingRange(0.002, 2.0);  // m: from just past the lens to well beyond the scene
+  scope_light->SetPosition(pos.x, pos.y, pos.z);
+  scope_light->SetFocalPoint(focal.x, focal.y, focal.z);
+  if (opt.scope_mask) {  // (never with ortho: returned above)
+    const int* size = window->GetSize();
+    mask.place(size[0], size[1], size[1]);  // the circle's diameter is the image height
+  }
 }
 
 void SceneRenderer::Impl::update_hud(const HudInfo& h) {
@@ -548,6 +569,8 @@ bool SceneRenderer::world_to_pixel(const Vec3& p, double* x, double* y) {
   return *x >= 0 && *y >= 0 && *x < size[0] && *y < size[1];
 }
 
+const std::vector<std::string>& SceneRenderer::warnings() const { return impl_->warnings; }
+
 std::string SceneRenderer::hud_text() const {
   const Impl& m = *impl_;
   std::string s;
@@ -556,28 +579,7 @@ std::string SceneRenderer::hud_text() const {
   return s;
 }
 
-Result<Image> read_png(const std::string& path) {
-  vtkNew<vtkPNGReader> reader;
-  if (!reader->CanReadFile(path.c_str())) return make_error(path, "not a readable PNG file");
-  reader->SetFileName(path.c_str());
-  reader->Update();
-  vtkImageData* img = reader->GetOutput();
-  int dims[3];
-  img->GetDimensions(dims);
-  const int nc = img->GetNumberOfScalarComponents();
-  if (img->GetScalarType() != VTK_UNSIGNED_CHAR || nc < 3) return make_error(path, "expected an 8-bit RGB(A) PNG");
-  Image out;
-  out.width = dims[0];
-  out.height = dims[1];
-  out.rgb.resize(static_cast<std::size_t>(dims[0]) * dims[1] * 3);
-  const auto* src = static_cast<const unsigned char*>(img->GetScalarPointer());
-  for (int y = 0; y < dims[1]; ++y)
-    for (int x = 0; x < dims[0]; ++x)
-      for (int c = 0; c < 3; ++c)
-        out.rgb[(static_cast<std::size_t>(dims[1] - 1 - y) * dims[0] + x) * 3 + c] =
-            src[(static_cast<std::size_t>(y) * dims[0] + x) * nc + c];
-  return out;
-}
+Result<Image> read_png(const std::string& path) { return detail::decode_png(path); }
 
 Result<void> write_png(const Image& image, const std::string& path) {
   if (image.width <= 0 || image.height <= 0 ||

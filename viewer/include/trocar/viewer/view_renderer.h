@@ -1,10 +1,15 @@
 // SceneRenderer: draws a ViewFrame (render snapshot + HUD) with VTK, as the laparoscope sees it.
 //
 // - camera: at the snapshot's camera position, looking along its (already 30-degree tilted) view
-//   direction with its vertical field of view; a headlight at the lens, as in a real scope;
-// - tissues: smooth-shaded surfaces (normals recomputed every frame) with per-vertex colours:
-//   the tissue colour, optionally blended towards red by the node strain (strain overlay);
-// - instruments: shaft and the two jaws as tubes of their real radii; ports as small rings;
+//   direction with its vertical field of view;
+// - light: the scope's own lamp at the lens (positional, quadratic distance falloff, a wide cone)
+//   and a weak headlight as fill; the image is the round field of a rod-lens scope, black outside
+//   a circle as high as the window, with a soft rim;
+// - tissues: smooth-shaded, textured surfaces (normals recomputed every frame): the tissue colour
+//   (optionally blended towards red by the node strain) times its texture (the author's PNG or a
+//   procedural serosa), a tight wet highlight of the tissue's specular strength, its opacity;
+// - instruments: insulated shaft, steel clevis and two tapered steel jaws that open and close
+//   with the jaw state; ports as small spheres;
 // - regions (only those asked for): their nodes as spheres, targets green, dangers red;
 // - HUD: step instruction (top left), elapsed time (top right), force gauge with the threshold
 //   mark (bottom right), recent messages (bottom left) and, at the end, the score card (centre).
@@ -44,6 +49,7 @@ struct ViewOptions {
   std::vector<std::string> regions;   // names of regions to draw; "all" = every region
   bool hud = true;
   std::optional<OrthoView> ortho;     // set: draw from this camera, not the scope
+  bool scope_mask = true;             // the round field of view (false: the whole rectangle)
 };
 
 /// An RGB image, rows from top to bottom.
@@ -53,14 +59,15 @@ struct Image {
   const std::uint8_t* at(int x, int y) const { return &rgb[(static_cast<std::size_t>(y) * width + x) * 3]; }
 };
 
-/// PNG files <-> Image (8-bit RGB or RGBA files; alpha is dropped). For golden-image tests.
+/// PNG files <-> Image (any PNG libpng reads, at most 4096 pixels a side; alpha is dropped). For
+/// golden-image tests; read_png is the decoder the textures use.
 Result<Image> read_png(const std::string& path);
 Result<void> write_png(const Image& image, const std::string& path);
 
 /// Colours the renderer uses (RGB 0..1), for tests and docs.
 struct ViewColours {
   static constexpr double background[3] = {0.06, 0.02, 0.02};
-  static constexpr double shaft[3] = {0.18, 0.18, 0.20};
+  static constexpr double shaft[3] = {0.12, 0.12, 0.13};  // black insulation
   static constexpr double jaw[3] = {0.75, 0.77, 0.80};
   static constexpr double port[3] = {0.35, 0.65, 0.95};
   static constexpr double target[3] = {0.10, 0.85, 0.25};
@@ -91,6 +98,9 @@ class SceneRenderer {
   bool world_to_pixel(const Vec3& p, double* x, double* y);
   /// The text currently shown by the HUD's instruction and message actors (for tests).
   std::string hud_text() const;
+  /// Problems met while building the scene, one line each (a texture file that does not decode:
+  /// the tissue is drawn with the procedural texture instead).
+  const std::vector<std::string>& warnings() const;
 
   // on-screen use (view_window.cpp)
   void* vtk_render_window();          // vtkRenderWindow*
