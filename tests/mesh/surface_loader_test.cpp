@@ -100,3 +100,20 @@ TEST_CASE("surface error: non-manifold edge", "[mesh][surface][errors]") {
              Catch::Contains("nonmanifold_edge.obj: ") && Catch::Contains("shared by 3 triangles") &&
                  Catch::Contains("non-manifold edge"));
 }
+
+TEST_CASE("surface: texture coordinates are kept per node; files without them have none",
+          "[mesh][surface]") {
+  auto m = load_surface_mesh(bad_path("textured_square.obj"));
+  REQUIRE(m.ok());
+  REQUIRE(m->nodes.size() == 4);
+  REQUIRE(m->uv.size() == 8);
+  for (std::size_t i = 0; i < m->nodes.size(); ++i) {
+    INFO("node " << i);
+    // the file's u runs 0..2 along x (0.02 m), v 0..1 along y (0.01 m)
+    CHECK(m->uv[2 * i] == Approx(m->nodes[i].x / 0.01).margin(1e-6));
+    CHECK(m->uv[2 * i + 1] == Approx(m->nodes[i].y / 0.01).margin(1e-6));
+  }
+  auto stl = load_surface_mesh(mesh_path("organ_ellipsoid.stl"));
+  REQUIRE(stl.ok());
+  CHECK(stl->uv.empty());
+}
