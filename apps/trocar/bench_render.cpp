@@ -48,19 +48,21 @@ int run_render(const std::vector<std::string>& args) {
     } else if (args[i] == "--frames" && more) {
       frames = std::clamp(std::atoi(args[++i].c_str()), 1, 100000);
     } else if (args[i] == "--size" && more) {
-      if (std::sscanf(args[++i].c_str(), "%dx%d", &view.width, &view.height) != 2 || view.width < 16 ||
-          view.height < 16 || view.width > 8192 || view.height > 8192) {
+      if (std::sscanf(args[++i].c_str(), "%dx%d", &view.width, &view.height) != 2 ||
+          view.width < 16 || view.height < 16 || view.width > 8192 || view.height > 8192) {
         std::fprintf(stderr, "trocar bench render: --size must be WxH, e.g. 1280x720\n");
         return 2;
       }
     } else {
-      std::fprintf(stderr, "trocar bench render: unknown or incomplete option '%s'\n", args[i].c_str());
+      std::fprintf(stderr, "trocar bench render: unknown or incomplete option '%s'\n",
+                   args[i].c_str());
       return 2;
     }
   }
   const char* display = std::getenv("DISPLAY");
   if (!display || !*display) {
-    std::fprintf(stderr, "trocar bench render: needs an X display (xvfb-run -a trocar bench render)\n");
+    std::fprintf(stderr,
+                 "trocar bench render: needs an X display (xvfb-run -a trocar bench render)\n");
     return 1;
   }
   lua::LoadResult loaded = lua::load_scenario(path);
@@ -82,21 +84,25 @@ int run_render(const std::vector<std::string>& args) {
       const auto t0 = clock::now();
       renderer.render(fr->frame);
       if (pass == 1) (void)renderer.capture();
-      (pass == 0 ? draw : draw_read).push_back(std::chrono::duration<double, std::milli>(clock::now() - t0).count());
+      (pass == 0 ? draw : draw_read)
+          .push_back(std::chrono::duration<double, std::milli>(clock::now() - t0).count());
     }
   const Stats a = stats_of(draw), b = stats_of(draw_read);
-  std::printf("%s at t = %.2f s, %dx%d, %d frames\n", path.c_str(), fr->frame.hud.time, view.width, view.height,
-              frames);
-  std::printf("  render            median %6.2f ms  p90 %6.2f ms  max %6.2f ms\n", a.median, a.p90, a.max);
-  std::printf("  render + readback median %6.2f ms  p90 %6.2f ms  max %6.2f ms\n", b.median, b.p90, b.max);
+  std::printf("%s at t = %.2f s, %dx%d, %d frames\n", path.c_str(), fr->frame.hud.time, view.width,
+              view.height, frames);
+  std::printf("  render            median %6.2f ms  p90 %6.2f ms  max %6.2f ms\n", a.median, a.p90,
+              a.max);
+  std::printf("  render + readback median %6.2f ms  p90 %6.2f ms  max %6.2f ms\n", b.median, b.p90,
+              b.max);
   return 0;
 }
 
-bench::BenchmarkRegistration reg{{"render", "the scope view's render time per frame (needs an X display)",
-                                  "usage: trocar bench render [--scenario FILE.lua] [--at SECONDS] [--frames N]\n"
-                                  "                           [--size WxH]\n"
-                                  "  defaults: the flap drill at 3 s, 100 frames, 1280x720",
-                                  &run_render}};
+bench::BenchmarkRegistration reg{
+    {"render", "the scope view's render time per frame (needs an X display)",
+     "usage: trocar bench render [--scenario FILE.lua] [--at SECONDS] [--frames N]\n"
+     "                           [--size WxH]\n"
+     "  defaults: the flap drill at 3 s, 100 frames, 1280x720",
+     &run_render}};
 
 }  // namespace
 }  // namespace trocar::app

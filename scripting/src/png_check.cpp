@@ -65,13 +65,15 @@ Result<PngInfo> check_texture_png(const std::string& path) {
       return make_error(path, "truncated PNG: chunk " + std::to_string(index + 1) +
                                   " runs past the end of the file");
     if (!letters(s, at + 4))
-      return make_error(path, "corrupt PNG: chunk " + std::to_string(index + 1) + " has no valid type");
+      return make_error(path,
+                        "corrupt PNG: chunk " + std::to_string(index + 1) + " has no valid type");
     const std::string type = s.substr(at + 4, 4);
     const std::size_t data = at + 8, end = data + length;
     if (crc32(s, at + 4, end) != be32(s, end))
       return make_error(path, "corrupt PNG: the " + type + " chunk fails its CRC check");
     if (index == 0) {
-      if (type != "IHDR" || length != 13) return make_error(path, "corrupt PNG: the first chunk is not IHDR");
+      if (type != "IHDR" || length != 13)
+        return make_error(path, "corrupt PNG: the first chunk is not IHDR");
       const std::uint32_t w = be32(s, data), h = be32(s, data + 4);
       if (w < 1 || h < 1 || w > static_cast<std::uint32_t>(kMaxTextureSide) ||
           h > static_cast<std::uint32_t>(kMaxTextureSide))

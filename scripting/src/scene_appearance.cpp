@@ -21,7 +21,8 @@ void read_appearance(const DeclReader& r, const SceneContext& ctx, std::vector<f
   auto resolved = resolve_asset_path(rel, ctx.data_root, ctx.scenario_dir, ctx.data_root,
                                      kMaxTextureBytes, "texture file");
   if (!resolved.ok()) {
-    r.problem(r.what() + ": " + resolved.error().message() + " (paths are relative to the data folder)");
+    r.problem(r.what() + ": " + resolved.error().message() +
+              " (paths are relative to the data folder)");
     return;
   }
   if (auto png = check_texture_png(resolved.value()); !png.ok()) {

@@ -23,8 +23,9 @@ namespace {
 
 const std::string kTexture = "tests/data/textures/fibres_128.png";  // relative to the data folder
 
-std::string scene(const std::string& keys, const std::string& geometry =
-                                               "cubic = { nx = 3, ny = 3, nz = 2, spacing = 0.01 }") {
+std::string scene(
+    const std::string& keys,
+    const std::string& geometry = "cubic = { nx = 3, ny = 3, nz = 2, spacing = 0.01 }") {
   return "scenario { name = \"look\" }\n"
          "tissue \"wall\" { material = \"abdominal-wall\", model = \"wang-ch7\", " +
          geometry + keys + " }\n" +
@@ -84,8 +85,8 @@ std::string problems_with_texture(const std::string& rel) {
 }  // namespace
 
 TEST_CASE("appearance keys load into the tissue's appearance", "[lua][appearance]") {
-  const LoadResult r = test::load(scene(", texture = \"" + kTexture +
-                                        "\", texture_scale = 0.02, opacity = 0.55, specular = 0.8"));
+  const LoadResult r = test::load(scene(
+      ", texture = \"" + kTexture + "\", texture_scale = 0.02, opacity = 0.55, specular = 0.8"));
   INFO(test::all_problems(r));
   REQUIRE(r.ok());
   const TissueAppearance& a = r.scenario->world.tissues.at(0).appearance;
@@ -109,7 +110,9 @@ TEST_CASE("appearance: a mesh file's texture coordinates reach the snapshot", "[
   const LoadResult r = test::load(
       "scenario { name = \"uv\" }\n"
       "tissue \"sheet\" { material = \"peritoneum\", model = \"wang-ch6\", "
-      "mesh = \"tests/data/meshes/textured_square.obj\", texture = \"" + kTexture + "\" }\n"
+      "mesh = \"tests/data/meshes/textured_square.obj\", texture = \"" +
+      kTexture +
+      "\" }\n"
       "step \"s\" { instruction = \"i\", done = function() return true end }\n");
   INFO(test::all_problems(r));
   REQUIRE(r.ok());
@@ -121,15 +124,17 @@ TEST_CASE("appearance: a mesh file's texture coordinates reach the snapshot", "[
   w->fill_render_snapshot(s);
   const TissueSnapshot& t = s.tissues.at(0);
   REQUIRE(t.appearance.uv == uv);
-  for (std::size_t i = 0; i < t.pos.size(); ++i) CHECK(uv[2 * i] == Approx(t.pos[i].x / 0.01).margin(1e-6));
+  for (std::size_t i = 0; i < t.pos.size(); ++i)
+    CHECK(uv[2 * i] == Approx(t.pos[i].x / 0.01).margin(1e-6));
 }
 
 TEST_CASE("appearance: texture paths are confined and bad PNGs are load errors naming the file",
           "[lua][appearance][robust]") {
   CHECK(test::contains(problems_with_texture("/etc/passwd"), "absolute path"));
   CHECK(test::contains(problems_with_texture("../../../../etc/passwd"), "'..'"));
-  CHECK(test::contains(problems_with_texture("tests/data/textures/missing.png"),
-                       "t.lua:2: tissue 'wall': texture file 'tests/data/textures/missing.png' not found"));
+  CHECK(test::contains(
+      problems_with_texture("tests/data/textures/missing.png"),
+      "t.lua:2: tissue 'wall': texture file 'tests/data/textures/missing.png' not found"));
   Scratch s;
   REQUIRE_FALSE(s.dir.empty());
   const std::string good = read_bytes(std::string(TROCAR_SOURCE_DIR) + "/" + kTexture);
@@ -144,7 +149,8 @@ TEST_CASE("appearance: texture paths are confined and bad PNGs are load errors n
       {"empty.png", "", "not a PNG file"},
       {"truncated.png", good.substr(0, good.size() / 2), "truncated PNG"},
       {"flipped.png", flipped, "fails its CRC check"},
-      {"huge.png", with_header(good, 5000, 128, 8), "texture is 5000 x 128 pixels; at most 4096 x 4096"},
+      {"huge.png", with_header(good, 5000, 128, 8),
+       "texture is 5000 x 128 pixels; at most 4096 x 4096"},
       {"deep.png", with_header(good, 128, 128, 16), "16 bits per sample; 8 are accepted"},
       {"no_end.png", good.substr(0, good.size() - 12), "truncated PNG"},
   };

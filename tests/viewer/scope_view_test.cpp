@@ -5,7 +5,8 @@
 // the lamp's distance falloff, the texture and its projection, translucency, the jaws and the HUD.
 //
 // Regenerate the golden image (and the test texture it uses) after an intended change of the look:
-//   TROCAR_UPDATE_GOLDEN=1 xvfb-run -a -s "-screen 0 1280x1024x24" build/tests/test_viewer "[golden]"
+//   TROCAR_UPDATE_GOLDEN=1 xvfb-run -a -s "-screen 0 1280x1024x24" build/tests/test_viewer
+//   "[golden]"
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -70,7 +71,9 @@ Image render(const ViewFrame& f, const ViewOptions& o, SceneRenderer** keep = nu
   return last->capture();
 }
 
-double luminance(const std::uint8_t* p) { return 0.299 * p[0] + 0.587 * p[1] + 0.114 * p[2]; }
+double luminance(const std::uint8_t* p) {
+  return 0.299 * p[0] + 0.587 * p[1] + 0.114 * p[2];
+}
 
 /// Mean luminance and colour of a (2r+1)^2 patch.
 double patch_luminance(const Image& img, double x, double y, int r, double rgb[3] = nullptr) {
@@ -95,7 +98,9 @@ Vec3 pixel_of(SceneRenderer& r, const Vec3& p) {
   return {x, y, 0};
 }
 
-double blueness(const double rgb[3]) { return rgb[2] / (rgb[0] + rgb[1] + rgb[2] + 1e-9); }
+double blueness(const double rgb[3]) {
+  return rgb[2] / (rgb[0] + rgb[1] + rgb[2] + 1e-9);
+}
 
 }  // namespace
 
@@ -129,9 +134,10 @@ TEST_CASE("scope view: golden image of the test scene at 1280x720", "[viewer][go
   }
   const double pixels = static_cast<double>(img.rgb.size() / 3);
   const double mean_abs = sum / (3.0 * pixels), outlier_fraction = outliers / pixels;
-  std::printf("scope view golden: mean absolute difference %.3f / 255 per channel (limit 2.0), "
-              "outliers %.4f %% of pixels (limit 0.5 %%)\n",
-              mean_abs, 100.0 * outlier_fraction);
+  std::printf(
+      "scope view golden: mean absolute difference %.3f / 255 per channel (limit 2.0), "
+      "outliers %.4f %% of pixels (limit 0.5 %%)\n",
+      mean_abs, 100.0 * outlier_fraction);
   // tolerance: llvmpipe and other drivers move edges by a pixel and shading by a few levels
   const bool ok = mean_abs < 2.0 && outlier_fraction < 0.005;
   if (!ok) {
@@ -167,7 +173,8 @@ TEST_CASE("scope view: a round field of view, black outside, lit inside, with th
   int lit = 0;
   for (int k = 0; k < 64; ++k) {
     const double a = 6.283185307179586 * k / 64;
-    lit += !black(static_cast<int>(640 + 288 * std::cos(a)), static_cast<int>(360 + 288 * std::sin(a)));
+    lit += !black(static_cast<int>(640 + 288 * std::cos(a)),
+                  static_cast<int>(360 + 288 * std::sin(a)));
   }
   CHECK(lit == 64);
   // the HUD draws over the black mask: the title's white letters in the top-left corner
@@ -220,7 +227,8 @@ TEST_CASE("scope view: the author's texture shows on the wall along the document
   const Vec3 c = pixel_of(*r, Vec3{0.04, -0.02, 0.0});
   double rgb[3];
   patch_luminance(img, c.x, c.y, 12, rgb);
-  INFO("wall patch at (" << c.x << ", " << c.y << "): " << rgb[0] << ", " << rgb[1] << ", " << rgb[2]);
+  INFO("wall patch at (" << c.x << ", " << c.y << "): " << rgb[0] << ", " << rgb[1] << ", "
+                         << rgb[2]);
   // the fibres' colour (red muscle), not the wall's default colour times the pale serosa
   CHECK(rgb[0] > 1.8 * rgb[1]);
   // the pixels vary, and more across the fibres (image y, the wall's v = y axis) than along them
@@ -243,8 +251,9 @@ TEST_CASE("scope view: the author's texture shows on the wall along the document
   CHECK(along < 0.8 * across);
 }
 
-TEST_CASE("scope view: the landmark shows through the translucent peritoneum, not through an opaque one",
-          "[viewer]") {
+TEST_CASE(
+    "scope view: the landmark shows through the translucent peritoneum, not through an opaque one",
+    "[viewer]") {
   ViewFrame f = scene_frame();
   REQUIRE(f.snapshot.tissues[2].name == "peritoneum");
   CHECK(f.snapshot.tissues[2].appearance.opacity == Approx(0.55));
@@ -256,8 +265,8 @@ TEST_CASE("scope view: the landmark shows through the translucent peritoneum, no
   const Image img = render(f, hd(), &r);
   patch_luminance(img, pixel_of(*r, over_vein).x, pixel_of(*r, over_vein).y, 3, on);
   patch_luminance(img, pixel_of(*r, beside).x, pixel_of(*r, beside).y, 3, off);
-  INFO("over the vein " << on[0] << "," << on[1] << "," << on[2] << "; beside " << off[0] << "," << off[1]
-                        << "," << off[2]);
+  INFO("over the vein " << on[0] << "," << on[1] << "," << on[2] << "; beside " << off[0] << ","
+                        << off[1] << "," << off[2]);
   CHECK(blueness(on) > blueness(off) + 0.08);
   f.snapshot.tissues[2].appearance.opacity = 1.0;
   const Image opaque = render(f, hd(), &r);
@@ -299,8 +308,9 @@ TEST_CASE("scope view: the jaws are models that open and close with the jaw stat
   double jaw_open[3], jaw_closed[3];
   patch_luminance(a, p.x, p.y, 1, jaw_open);
   patch_luminance(b, p.x, p.y, 1, jaw_closed);
-  INFO("pixel (" << p.x << ", " << p.y << "): open " << jaw_open[0] << "," << jaw_open[1] << "," << jaw_open[2]
-                 << "; closed " << jaw_closed[0] << "," << jaw_closed[1] << "," << jaw_closed[2]);
+  INFO("pixel (" << p.x << ", " << p.y << "): open " << jaw_open[0] << "," << jaw_open[1] << ","
+                 << jaw_open[2] << "; closed " << jaw_closed[0] << "," << jaw_closed[1] << ","
+                 << jaw_closed[2]);
   // open: steel, unsaturated and lit; closed: what lies behind the jaw, not steel
   CHECK(std::abs(jaw_open[0] - jaw_open[2]) < 25.0);
   CHECK(jaw_open[1] > 60.0);
@@ -313,9 +323,10 @@ TEST_CASE("scope view: the jaws are models that open and close with the jaw stat
   CHECK(changed > 300);
 }
 
-TEST_CASE("scope view: a texture file that does not decode is a warning naming it, and the tissue is "
-          "still drawn",
-          "[viewer]") {
+TEST_CASE(
+    "scope view: a texture file that does not decode is a warning naming it, and the tissue is "
+    "still drawn",
+    "[viewer]") {
   ViewFrame f = scene_frame();
   const std::string bad = std::string(TROCAR_BINARY_DIR) + "/scope_view_corrupt.png";
   {
@@ -327,7 +338,8 @@ TEST_CASE("scope view: a texture file that does not decode is a warning naming i
     std::ofstream(bad, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
   }
   f.snapshot.tissues[0].appearance.texture = bad;
-  f.snapshot.tissues[1].appearance.texture = std::string(TROCAR_BINARY_DIR) + "/no_such_texture.png";
+  f.snapshot.tissues[1].appearance.texture =
+      std::string(TROCAR_BINARY_DIR) + "/no_such_texture.png";
   SceneRenderer* r = nullptr;
   const Image img = render(f, hd(), &r);
   REQUIRE(r->warnings().size() == 2);

@@ -24,7 +24,7 @@ WorldDef sheet_world() {
   t.name = "sheet";
   t.model = build_grid(g).value();
   for (Vec3& p : t.model.node_rest_pos) p += Vec3{-0.02, 0.05, 0.003};
-  for (double& m : t.model.node_mass) m = 1e-4;  // kg; the physics is not the subject here
+  for (double& m : t.model.node_mass) m = 1e-4;        // kg; the physics is not the subject here
   for (double& k : t.model.spring_stiffness) k = 1.0;  // N/m
   w.tissues.push_back(std::move(t));
   return w;
@@ -37,7 +37,8 @@ std::string error_of(WorldDef w) {
 
 }  // namespace
 
-TEST_CASE("appearance: planar texture coordinates project onto the two longest axes", "[world][appearance]") {
+TEST_CASE("appearance: planar texture coordinates project onto the two longest axes",
+          "[world][appearance]") {
   // a 3 x 1 x 2 box of corners: u along x (longest), v along z (second), y dropped
   const std::vector<Vec3> box = {{1, 5, 2}, {4, 5, 2}, {1, 6, 4}, {4, 6, 4}};
   const std::vector<float> uv = planar_texture_coords(box, 0.5);
@@ -54,7 +55,8 @@ TEST_CASE("appearance: planar texture coordinates project onto the two longest a
   CHECK(sq[3] == 1.0f);
 }
 
-TEST_CASE("appearance: the snapshot carries texture, coordinates, opacity and specular", "[world][appearance]") {
+TEST_CASE("appearance: the snapshot carries texture, coordinates, opacity and specular",
+          "[world][appearance]") {
   WorldDef w = sheet_world();
   w.tissues[0].appearance.texture = "some/texture.png";
   w.tissues[0].appearance.texture_scale = 0.02;
@@ -77,7 +79,8 @@ TEST_CASE("appearance: the snapshot carries texture, coordinates, opacity and sp
   CHECK(world->def().tissues[0].appearance.uv.empty());
 }
 
-TEST_CASE("appearance: explicit texture coordinates are kept, and wrong ones are rejected", "[world][appearance]") {
+TEST_CASE("appearance: explicit texture coordinates are kept, and wrong ones are rejected",
+          "[world][appearance]") {
   WorldDef w = sheet_world();
   w.tissues[0].appearance.uv.assign(30, 0.25f);
   auto world = create_world(w);

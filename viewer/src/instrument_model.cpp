@@ -24,8 +24,8 @@ Vec3 unit(const Vec3& v, const Vec3& fallback) {
 
 }  // namespace
 
-InstrumentModel::Tube InstrumentModel::make_tube(vtkRenderer* renderer, const double rgb[3], double specular,
-                                                 double power) {
+InstrumentModel::Tube InstrumentModel::make_tube(vtkRenderer* renderer, const double rgb[3],
+                                                 double specular, double power) {
   Tube t;
   t.line = vtkSmartPointer<vtkLineSource>::New();
   t.tube = vtkSmartPointer<vtkTubeFilter>::New();
@@ -51,7 +51,8 @@ InstrumentModel::Jaw InstrumentModel::make_jaw(vtkRenderer* renderer) {
   j.points->SetDataTypeToDouble();
   j.points->SetNumberOfPoints(8);
   for (vtkIdType i = 0; i < 8; ++i) j.points->SetPoint(i, 0.0, 0.0, 0.0);
-  // corners: 0-3 at the hinge, 4-7 at the tip; within each, (grip, -w), (grip, +w), (back, +w), (back, -w)
+  // corners: 0-3 at the hinge, 4-7 at the tip; within each, (grip, -w), (grip, +w), (back, +w),
+  // (back, -w)
   static const vtkIdType faces[6][4] = {{0, 1, 2, 3}, {4, 7, 6, 5}, {0, 4, 5, 1},
                                         {1, 5, 6, 2}, {2, 6, 7, 3}, {3, 7, 4, 0}};
   auto cells = vtkSmartPointer<vtkCellArray>::New();
@@ -81,7 +82,7 @@ InstrumentModel::Jaw InstrumentModel::make_jaw(vtkRenderer* renderer) {
 
 void InstrumentModel::set_jaw(Jaw& jaw, const InstrumentSnapshot& s, int k) {
   const Vec3 shaft_axis = unit(s.hinge - s.handle, Vec3{0.0, 0.0, -1.0});
-  const Vec3 a = unit(s.jaw_tip[k] - s.hinge, shaft_axis);  // along the jaw
+  const Vec3 a = unit(s.jaw_tip[k] - s.hinge, shaft_axis);       // along the jaw
   const Vec3 n = unit(s.jaw_plane_normal, Vec3{0.0, 0.0, 1.0});  // across it
   // away from the other jaw: jaw 0 opens towards +cross(n, axis), jaw 1 towards the opposite
   const Vec3 out = (k == 0 ? 1.0 : -1.0) * unit(cross(n, a), Vec3{1.0, 0.0, 0.0});
@@ -93,7 +94,8 @@ void InstrumentModel::set_jaw(Jaw& jaw, const InstrumentSnapshot& s, int k) {
     const double taper = end == 0 ? 1.0 : kTipTaper;
     const double hw = 0.5 * width * taper, t = depth * taper;
     const Vec3 corner[4] = {c - hw * n, c + hw * n, c + hw * n + t * out, c - hw * n + t * out};
-    for (int i = 0; i < 4; ++i) jaw.points->SetPoint(4 * end + i, corner[i].x, corner[i].y, corner[i].z);
+    for (int i = 0; i < 4; ++i)
+      jaw.points->SetPoint(4 * end + i, corner[i].x, corner[i].y, corner[i].z);
   }
   jaw.points->Modified();
   jaw.poly->Modified();

@@ -1,6 +1,7 @@
 // PNG decoding for textures and golden images with libpng's simplified API (the system libpng VTK
 // itself uses), which reports every decoding error as a return value. vtkPNGReader is not used for
-// files a user supplies: VTK 9.1 crashes in libpng's clean-up after a read error (a truncated file).
+// files a user supplies: VTK 9.1 crashes in libpng's clean-up after a read error (a truncated
+// file).
 #pragma once
 
 #include <string>

@@ -50,7 +50,8 @@ void ScopeMask::place(double width, double height, double diameter) {
   for (int ring = 0; ring < 3; ++ring)
     for (int k = 0; k < kSegments; ++k) {
       const double a = kTwoPi * k / kSegments;
-      points_->SetPoint(ring * kSegments + k, cx + radii[ring] * std::cos(a), cy + radii[ring] * std::sin(a), 0.0);
+      points_->SetPoint(ring * kSegments + k, cx + radii[ring] * std::cos(a),
+                        cy + radii[ring] * std::sin(a), 0.0);
     }
   points_->Modified();
 }

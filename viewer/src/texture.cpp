@@ -20,19 +20,24 @@ std::uint32_t hash3(std::uint32_t x, std::uint32_t y, std::uint32_t seed) {
 }
 
 double lattice(int x, int y, int period_x, int period_y, std::uint32_t seed) {
-  const int px = ((x % period_x) + period_x) % period_x, py = ((y % period_y) + period_y) % period_y;
+  const int px = ((x % period_x) + period_x) % period_x,
+            py = ((y % period_y) + period_y) % period_y;
   return hash3(static_cast<std::uint32_t>(px), static_cast<std::uint32_t>(py), seed) / 4294967295.0;
 }
 
-double smooth(double t) { return t * t * (3.0 - 2.0 * t); }
+double smooth(double t) {
+  return t * t * (3.0 - 2.0 * t);
+}
 
 // periodic value noise in [0, 1] at (u, v) in [0, 1)^2 with cells x cells_v lattice cells
 double value_noise(double u, double v, int cells_u, int cells_v, std::uint32_t seed) {
   const double x = u * cells_u, y = v * cells_v;
   const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
   const double fx = smooth(x - x0), fy = smooth(y - y0);
-  const double a = lattice(x0, y0, cells_u, cells_v, seed), b = lattice(x0 + 1, y0, cells_u, cells_v, seed);
-  const double c = lattice(x0, y0 + 1, cells_u, cells_v, seed), d = lattice(x0 + 1, y0 + 1, cells_u, cells_v, seed);
+  const double a = lattice(x0, y0, cells_u, cells_v, seed),
+               b = lattice(x0 + 1, y0, cells_u, cells_v, seed);
+  const double c = lattice(x0, y0 + 1, cells_u, cells_v, seed),
+               d = lattice(x0 + 1, y0 + 1, cells_u, cells_v, seed);
   return (a + (b - a) * fx) * (1.0 - fy) + (c + (d - c) * fx) * fy;
 }
 
@@ -40,13 +45,16 @@ double value_noise(double u, double v, int cells_u, int cells_v, std::uint32_t s
 double fractal(double u, double v, int base, int stretch, std::uint32_t seed) {
   double sum = 0.0, weight = 0.0, amp = 1.0;
   for (int o = 0, cells = base; o < 3; ++o, cells *= 2, amp *= 0.5) {
-    sum += amp * value_noise(u, v, cells, cells * stretch, seed + static_cast<std::uint32_t>(o) * 7919u);
+    sum += amp *
+           value_noise(u, v, cells, cells * stretch, seed + static_cast<std::uint32_t>(o) * 7919u);
     weight += amp;
   }
   return sum / weight;
 }
 
-std::uint8_t byte_of(double c) { return static_cast<std::uint8_t>(std::clamp(c, 0.0, 1.0) * 255.0 + 0.5); }
+std::uint8_t byte_of(double c) {
+  return static_cast<std::uint8_t>(std::clamp(c, 0.0, 1.0) * 255.0 + 0.5);
+}
 
 Image blank(int size) {
   Image img;
