@@ -101,7 +101,7 @@ TEST_CASE("surface error: non-manifold edge", "[mesh][surface][errors]") {
                  Catch::Contains("non-manifold edge"));
 }
 
-TEST_CASE("surface: texture coordinates are kept per node; files without them have none",
+TEST_CASE("surface: texture coordinates are kept per node, and files without them have none",
           "[mesh][surface]") {
   auto m = load_surface_mesh(bad_path("textured_square.obj"));
   REQUIRE(m.ok());
