@@ -93,6 +93,7 @@ function M.inguinal(opts)
 
   for _, s in ipairs(m.structures) do
     if s.variant == nil or s.variant == defect then
+      local texture = s.texture and (dir .. s.texture) or nil  -- the pipeline's PNG, if any
       local material = M.materials[s.name]
       if material == nil then error("anatomy: no material for structure '" .. s.name .. "'", 2) end
       if s.name == "peritoneum" then
@@ -115,6 +116,8 @@ function M.inguinal(opts)
         local def = {
           material = material, model = "wang-ch6", mesh = dir .. s.surface, color = s.color,
           fixed = rim, gravity_scale = 0, substeps = 4, contact_damping = 0.001,
+          -- translucent and wet: the landmarks under it show through, the lamp glistens on it
+          texture = texture, opacity = 0.55, specular = 0.9,
         }
         for k, v in pairs(opts.peritoneum or {}) do def[k] = v end
         tissue "peritoneum" (def)
@@ -122,12 +125,13 @@ function M.inguinal(opts)
         tissue(s.name) {
           material = material, model = s.volume_mesh and "wang-ch7" or "wang-ch5",
           mesh = dir .. (s.volume_mesh or s.surface), color = s.color, gravity_scale = 0,
+          texture = texture,
         }
       else
         -- rigid: every node pinned; a surface sheet is enough for the view and for contact
         tissue(s.name) {
           material = material, model = "rigid", mesh = dir .. s.surface,
-          fixed = ALL, color = s.color, collide = opts.collide_rigid == true,
+          fixed = ALL, color = s.color, collide = opts.collide_rigid == true, texture = texture,
         }
       end
       out.tissues[#out.tissues + 1] = s.name
