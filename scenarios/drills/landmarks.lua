@@ -62,7 +62,7 @@ local scope_port = { mirror * 0.01, 0.16, 0.14 }
 camera {
   position = scope_port,
   direction = g.scope_axis(scope_port, mpo.centre, math.rad(30)),
-  up = { 0, 1, 0 },
+  up = { 0, 0, 1 },  -- the z-up frame g.scope_axis assumes (with { 0, 1, 0 } the view missed the scene)
   scope_angle = math.rad(30),
 }
 
