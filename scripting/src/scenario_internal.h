@@ -29,6 +29,8 @@ void bind_declarations(lua_State* L);
 void bind_named_declaration(lua_State* L, const char* kind);
 /// Binds the run-time `sim` functions (they fail outside a running procedure).
 void bind_sim(lua_State* L);
+/// Where the running declaration function was called from: the chunk (without '@') and line.
+void caller_location(lua_State* L, const char** src, int* line);
 /// Binds `asset_data(PATH)` (asset_data.cpp): a confined, data-only Lua file.
 void bind_asset_data(lua_State* L, const std::string& data_root, const std::string& scenario_dir);
 /// Binds `param` (scenario_params.cpp) with the host's values.

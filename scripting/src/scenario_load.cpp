@@ -37,9 +37,6 @@ const TrajectoryDef* Scenario::find_trajectory(const std::string& name) const {
 
 namespace detail {
 
-namespace {
-
-// where the declaration was called from: (source without '@', line)
 void caller_location(lua_State* L, const char** src, int* line) {
   lua_Debug ar;
   *src = "?";
@@ -49,6 +46,8 @@ void caller_location(lua_State* L, const char** src, int* line) {
     *line = ar.currentline;
   }
 }
+
+namespace {
 
 void record(lua_State* L, const char* kind, const char* name, int body_index, const char* src,
             int line) {

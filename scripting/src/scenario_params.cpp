@@ -254,13 +254,9 @@ int param_named(lua_State* L) {
   if (lua_type(L, 1) != LUA_TSTRING || lua_rawlen(L, 1) == 0 || lua_rawlen(L, 1) > kMaxNameBytes)
     return luaL_error(L, "param needs a name of 1 to %d bytes: param \"name\" { default = ... }",
                       static_cast<int>(kMaxNameBytes));
-  lua_Debug ar;
-  const char* src = "?";
+  const char* src = nullptr;
   int line = 0;
-  if (lua_getstack(L, 1, &ar) && lua_getinfo(L, "Sl", &ar)) {
-    src = (ar.source && ar.source[0] == '@') ? ar.source + 1 : ar.short_src;
-    line = ar.currentline;
-  }
+  caller_location(L, &src, &line);
   lua_pushvalue(L, 1);
   lua_pushstring(L, src);
   lua_pushinteger(L, line);

@@ -2,10 +2,10 @@
 // (assets/materials.lua). The geometry builders are in scene_geometry.cpp.
 #include <cmath>
 
-#include <map>
 
 #include "scene_readers.h"
 #include "trocar/parameterize.h"
+#include "trocar/surface_check.h"
 
 namespace trocar::lua::detail {
 
@@ -32,23 +32,14 @@ std::vector<std::string> scheme_names() {
   return out;
 }
 
-// m^3: the volume a closed surface encloses (divergence theorem), else the area times thickness.
+// m^3: the volume a closed surface encloses, else the sheet's area times thickness (the mesh
+// module's surface check; its self-intersection search is not needed here, so max_pairs = 0).
 double mesh_volume_or_area(const TissueModel& m, double thickness) {
-  double vol6 = 0.0, area2 = 0.0;
-  for (const Triangle& t : m.surface_triangles) {
-    const Vec3& a = m.node_rest_pos[static_cast<std::size_t>(t.v[0])];
-    const Vec3& b = m.node_rest_pos[static_cast<std::size_t>(t.v[1])];
-    const Vec3& c = m.node_rest_pos[static_cast<std::size_t>(t.v[2])];
-    vol6 += dot(a, cross(b, c));
-    area2 += norm(cross(b - a, c - a));
-  }
-  std::map<std::pair<std::int32_t, std::int32_t>, int> edges;  // closed: every edge used twice
-  for (const Triangle& t : m.surface_triangles)
-    for (int e = 0; e < 3; ++e)
-      ++edges[{std::min(t.v[e], t.v[(e + 1) % 3]), std::max(t.v[e], t.v[(e + 1) % 3])}];
-  bool closed = !edges.empty();
-  for (const auto& [edge, count] : edges) closed = closed && count == 2;
-  return closed ? std::fabs(vol6) / 6.0 : 0.5 * area2 * thickness;
+  const SurfaceMesh mesh{m.node_rest_pos, m.surface_triangles};
+  SurfaceCheckOptions o;
+  o.max_pairs = 0;
+  const SurfaceReport r = check_surface(mesh, o);
+  return r.closed ? r.volume : r.area * thickness;
 }
 
 std::vector<std::string> integrator_names() {
