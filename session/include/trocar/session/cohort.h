@@ -68,7 +68,7 @@ namespace trocar::session {
 struct Benchmark {
   std::string key;        // metric_key()
   double median = 0.0;    // expert median, metric unit
-  double spread = 0.0;    // max(robust spread, 5 % of |median|), metric unit
+  double spread = 0.0;    // max(robust spread, 5 % of |median|, force floor), metric unit
   double p10 = 0.0, p90 = 0.0;
   int n = 0;              // completed expert sessions with the metric
 };
